@@ -1,0 +1,106 @@
+"""What the library hands back: a record's summary line and the full record.
+
+Pydantic models rather than rows, so that callers get typed fields, validation and JSON for free
+and never depend on the SQLite column layout.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from executive.vocabulary import Step, Value
+
+RecordKind = Literal["demonstration", "execution", "diagram"]
+
+
+class RecordInfo(BaseModel):
+    """One line of `executive library`: enough to choose a record without loading its steps."""
+
+    model_config = ConfigDict(frozen=True)
+
+    id: str
+    kind: RecordKind
+    task: str
+    instructor: str | None = None
+    steps: int = 0
+    complete: bool = False
+    scenario: str | None = None
+    created: float = 0.0
+    finished: float | None = None
+    summary: dict[str, Any] = Field(default_factory=dict)
+    undo: int = 0
+
+    def protocol_json(self) -> dict[str, Any]:
+        """The subset PROTOCOL.md promises for `library --json`; nothing more, so it stays stable."""
+        return {
+            "id": self.id,
+            "kind": self.kind,
+            "task": self.task,
+            "instructor": self.instructor,
+            "steps": self.steps,
+            "complete": self.complete,
+        }
+
+
+class Record(BaseModel):
+    """A record with everything needed to replay or learn from it.
+
+    `steps` is the list of stored Steps (the listing's `info.steps` is its length). The listing
+    fields are also readable directly (`record.id`, `record.complete`, ...) so that callers do not
+    have to care which of the two they hold.
+    """
+
+    model_config = ConfigDict(frozen=True)
+
+    info: RecordInfo
+    initial_state: dict[str, Value] = Field(default_factory=dict)
+    steps: list[Step] = Field(default_factory=list)
+    events: list[dict[str, Any]] = Field(default_factory=list)
+    meta: dict[str, Any] = Field(default_factory=dict)
+
+    @property
+    def id(self) -> str:
+        return self.info.id
+
+    @property
+    def kind(self) -> RecordKind:
+        return self.info.kind
+
+    @property
+    def task(self) -> str:
+        return self.info.task
+
+    @property
+    def instructor(self) -> str | None:
+        return self.info.instructor
+
+    @property
+    def scenario(self) -> str | None:
+        return self.info.scenario
+
+    @property
+    def complete(self) -> bool:
+        return self.info.complete
+
+    @property
+    def created(self) -> float:
+        return self.info.created
+
+    @property
+    def finished(self) -> float | None:
+        return self.info.finished
+
+    @property
+    def summary(self) -> dict[str, Any]:
+        return self.info.summary
+
+    @property
+    def undo(self) -> int:
+        return self.info.undo
+
+    @property
+    def learnable_steps(self) -> list[Step]:
+        """The steps a learner may use: executed ones, never refusals (the seed's bad commands)."""
+        return [s for s in self.steps if s.learnable]
