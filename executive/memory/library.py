@@ -82,7 +82,9 @@ class Library:
         return records.full_records(self._store, task, "execution", complete_only)
 
     def dropped_steps(self, rid: str) -> list[Step]:
-        """Steps withdrawn by undo, oldest first, with result 'undone': nothing taught is ever lost."""
+        """Steps withdrawn by undo, in the order they were withdrawn, with result 'undone'.
+
+        Nothing taught is ever lost: undo hides a step from learning, not from inspection."""
         return records.dropped_steps(self._store, rid)
 
     def tasks(self) -> list[str]:

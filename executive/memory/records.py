@@ -199,6 +199,6 @@ def full_records(store: Store, task: str | None, kind: str, complete_only: bool)
 def dropped_steps(store: Store, rid: str) -> list[Step]:
     with store.read() as conn:
         _require(conn, rid)
-        rows = conn.execute("SELECT body FROM dropped_steps WHERE record_id = ? ORDER BY position",
+        rows = conn.execute("SELECT body FROM dropped_steps WHERE record_id = ? ORDER BY rowid",
                             (rid,)).fetchall()
     return [Step.model_validate_json(b).model_copy(update={"result": "undone"}) for (b,) in rows]
