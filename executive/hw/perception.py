@@ -1,0 +1,50 @@
+"""Perception: the physical world read into a discrete State, once per decision.
+
+What the robot "sees" is computed from poses (where each object rests), the grasp record (what
+each gripper holds) and the base pose (where the robot stands); it is never copied from what a
+skill intended. The opt-in misdetection noise is seeded so reliability tests repeat exactly.
+"""
+
+from __future__ import annotations
+
+from executive.hw.world import HOME, World
+from executive.vocabulary import GRIPPERS, State
+
+
+def true_placement(world: World) -> dict[str, str]:
+    """Each movable object → the fixture it rests on/in or the gripper holding it (no noise)."""
+    return {name: world.support(name) for name in world.objects}
+
+
+def robot_location(world: World) -> str:
+    """`at X` when the base stands at X's station (X last moved to), else `home` or `elsewhere`."""
+    at = world.robot_at
+    bx, by, byaw = world.robot.base()
+    if at is None:
+        return "elsewhere"
+    if at == HOME:
+        hx, hy, _ = world.scenario.robot.home
+        return HOME if abs(bx - hx) < 0.02 and abs(by - hy) < 0.02 else "elsewhere"
+    return f"at {at}"
+
+
+def perceive(world: World) -> State:
+    features: dict[str, str | bool | int] = {}
+    groups = world.scenario.features
+    if "objects" in groups:
+        placement = true_placement(world)
+        if world.noise.misdetection > 0:
+            fixtures = world.scenario.fixture_names
+            for obj, where in placement.items():
+                if not where.endswith("gripper") and world.rng.random() < world.noise.misdetection:
+                    placement[obj] = fixtures[int(world.rng.integers(len(fixtures)))]
+        features.update(placement)
+    if "grippers" in groups:
+        for gripper in GRIPPERS:
+            arm = gripper.split(" ")[0]
+            held = world.held.get(arm)
+            features[gripper] = held.obj if held else "empty"
+    if "robot" in groups:
+        features["robot"] = robot_location(world)
+    features.update(world.extra.get("features", {}))
+    return State(features)

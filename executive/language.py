@@ -1,0 +1,239 @@
+"""The instruction language: text ⇄ Instruction, with errors that name the closest valid words.
+
+The seed's second-generation language (section 5.4.1.1): an imperative sentence of a verb, a
+feature, an optional preposition and reference, and (for pour and wait) an amount. Parsing is
+driven by the verb; object names are checked against a `Lexicon` (the scenario's names) when one
+is given, so a typo gets the nearest valid names instead of a silent miss.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass, field
+
+from executive.vocabulary import GRIPPERS, PUT_RELATIONS, VERBS, Instruction, SubtaskCall
+
+#: synonyms a person may type → canonical verb
+VERB_SYNONYMS: dict[str, str] = {
+    "go to": "move to", "goto": "move to", "move": "move to", "drive to": "move to",
+    "pickup": "pick up", "grab": "pick up", "grasp": "pick up", "take": "pick up",
+    "place": "put", "drop": "put",
+    "switch on": "turn on", "switch off": "turn off",
+    "finished": "done", "finish": "done",
+}
+
+AMOUNT_UNITS = ("tbsp", "cup")
+DURATION_UNITS = ("min", "s")
+_AMOUNT_RE = re.compile(r"^(?:(\d+)/(\d+)|(\d+(?:\.\d+)?))\s+(tbsp|cup)s?$")
+_DURATION_RE = re.compile(r"^(\d+(?:\.\d+)?)\s+(min|s)$")
+_CALL_RE = re.compile(r"^([a-z_][a-z0-9_]*)\s*\((.*)\)$", re.IGNORECASE)
+
+VALID_AMOUNTS_TEXT = "N tbsp, N cup, N/M cup or all (e.g. 2 tbsp, 1/2 cup, all)"
+VALID_DURATIONS_TEXT = "N min or N s (e.g. wait 5 min, wait 30 s)"
+
+
+class LanguageError(ValueError):
+    """A sentence that is not an instruction; the message says what was wrong and what is valid."""
+
+    def __init__(self, message: str, suggestions: list[str] | None = None) -> None:
+        super().__init__(message)
+        self.suggestions = suggestions or []
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    """The names a world offers: movable objects, fixtures, verbs allowed.
+
+    Empty sets mean "anything goes" (parsing without a scenario, e.g. in the decision layer).
+    """
+
+    objects: frozenset[str] = field(default_factory=frozenset)
+    fixtures: frozenset[str] = field(default_factory=frozenset)
+    verbs: tuple[str, ...] = VERBS
+    subtasks: frozenset[str] = field(default_factory=frozenset)
+
+    @property
+    def names(self) -> frozenset[str]:
+        return self.objects | self.fixtures
+
+    def canonical(self, name: str, role: str, *, movable: bool = False) -> str:
+        """The scenario's spelling of `name`, or a LanguageError naming the closest valid names."""
+        pool = self.objects if movable else self.names
+        if not pool:
+            return name
+        by_lower = {n.lower(): n for n in pool}
+        hit = by_lower.get(name.lower())
+        if hit is not None:
+            return hit
+        if movable and name.lower() in {n.lower() for n in self.fixtures}:
+            raise LanguageError(
+                f"'{name}' is a fixture and cannot be the {role}; movable objects are: "
+                f"{', '.join(sorted(self.objects))}")
+        close = difflib.get_close_matches(name.lower(), list(by_lower), n=3, cutoff=0.5)
+        closest = [by_lower[c] for c in close]
+        hint = f" Did you mean {' or '.join(repr(c) for c in closest)}?" if closest else ""
+        raise LanguageError(
+            f"unknown {role} '{name}'.{hint} Valid {'objects' if movable else 'names'}: "
+            f"{', '.join(sorted(pool))}", closest)
+
+
+def _split_verb(text: str, allowed: tuple[str, ...]) -> tuple[str, str]:
+    words = text.split(" ")
+    candidates = sorted(set(VERBS) | set(VERB_SYNONYMS), key=lambda v: -len(v))
+    for cand in candidates:
+        n = len(cand.split(" "))
+        if " ".join(words[:n]) == cand:
+            verb = VERB_SYNONYMS.get(cand, cand)
+            if verb not in allowed:
+                raise LanguageError(
+                    f"the verb '{verb}' is not used in this world; valid verbs: {', '.join(allowed)}")
+            return verb, " ".join(words[n:])
+    first = " ".join(words[:2])
+    close = difflib.get_close_matches(first, list(allowed), n=3, cutoff=0.4)
+    close += [v for v in difflib.get_close_matches(words[0], list(allowed), n=3, cutoff=0.4) if v not in close]
+    hint = f" Did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+    raise LanguageError(
+        f"unknown verb in '{text}'.{hint} Valid verbs: {', '.join(allowed)}", close)
+
+
+def normalise(text: str) -> str:
+    return re.sub(r"\s+", " ", text.strip()).lower()
+
+
+def parse_amount(text: str) -> str:
+    """Canonical amount text, or a LanguageError listing valid amounts."""
+    t = normalise(text)
+    if t == "all":
+        return "all"
+    m = _AMOUNT_RE.match(t)
+    if not m:
+        raise LanguageError(f"invalid amount '{text}'; valid amounts: {VALID_AMOUNTS_TEXT}")
+    num, den, whole, unit = m.groups()
+    if num is not None:
+        if int(den) == 0:
+            raise LanguageError(f"invalid amount '{text}': zero denominator; valid amounts: {VALID_AMOUNTS_TEXT}")
+        return f"{int(num)}/{int(den)} {unit}"
+    return f"{_num(whole)} {unit}"
+
+
+def amount_value(amount: str) -> tuple[float, str] | None:
+    """('2 tbsp') → (2.0, 'tbsp'); 'all' → None."""
+    if amount == "all":
+        return None
+    qty, unit = amount.split(" ")
+    if "/" in qty:
+        a, b = qty.split("/")
+        return int(a) / int(b), unit
+    return float(qty), unit
+
+
+def parse_duration(text: str) -> str:
+    m = _DURATION_RE.match(normalise(text))
+    if not m:
+        raise LanguageError(f"invalid duration '{text}'; valid durations: {VALID_DURATIONS_TEXT}")
+    return f"{_num(m.group(1))} {m.group(2)}"
+
+
+def duration_seconds(amount: str) -> float:
+    qty, unit = amount.split(" ")
+    return float(qty) * (60.0 if unit == "min" else 1.0)
+
+
+def _num(text: str) -> str:
+    value = float(text)
+    return str(int(value)) if value.is_integer() else text
+
+
+def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
+    """Read one instruction. Raises LanguageError with what was wrong and what would be valid."""
+    if not isinstance(text, str) or not text.strip():
+        raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
+    lex = lexicon or Lexicon()
+    t = normalise(text)
+    verb, rest = _split_verb(t, lex.verbs)
+
+    def obj(name: str, role: str = "object", movable: bool = False) -> str:
+        if not name:
+            raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
+        return lex.canonical(name, role, movable=movable)
+
+    if verb == "done":
+        if rest:
+            raise LanguageError(f"'done' takes nothing after it, got '{rest}'")
+        return Instruction("done")
+    if verb == "move to":
+        return Instruction("move to", obj(rest, "place or object"))
+    if verb == "pick up":
+        gripper = None
+        m = re.match(r"^(.*) with (left|right)(?: gripper| hand| arm)?$", rest)
+        if m:
+            rest, gripper = m.group(1), f"{m.group(2)} gripper"
+        elif " with " in rest:
+            raise LanguageError(f"unknown gripper in '{text}'; valid: with {' | with '.join(GRIPPERS)}")
+        return Instruction("pick up", obj(rest, "object", movable=True), gripper=gripper)
+    if verb == "put":
+        if rest.endswith(" down"):
+            return Instruction("put", obj(rest[: -len(" down")], "object", movable=True), "down")
+        m = _split_relation(rest, ("left of", "right of", "on", "in", "into", "onto", "inside"))
+        if m is None:
+            raise LanguageError(
+                f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
+                f" got '{text}'")
+        x, rel, y = m
+        rel = {"onto": "on", "into": "in", "inside": "in"}.get(rel, rel)
+        return Instruction("put", obj(x, "object", movable=True), rel, obj(y, "reference"))
+    if verb == "pour":
+        m = re.match(r"^(.+?) into (.+?) (all|\d+(?:\.\d+)?(?:/\d+)? \S+)$", rest)
+        if not m:
+            m2 = re.match(r"^(.+?) into (.+)$", rest)
+            if m2 and lex.names and m2.group(2) not in {n.lower() for n in lex.names}:
+                # the reference is known except for a trailing amount that did not parse
+                for name in sorted(lex.names, key=len, reverse=True):
+                    if m2.group(2).startswith(name.lower() + " "):
+                        parse_amount(m2.group(2)[len(name) + 1:])
+            raise LanguageError(f"'pour' needs: pour X into Y AMOUNT with AMOUNT {VALID_AMOUNTS_TEXT}; got '{text}'")
+        return Instruction("pour", obj(m.group(1), "source", movable=True), "into",
+                           obj(m.group(2), "target"), parse_amount(m.group(3)))
+    if verb == "wait":
+        return Instruction("wait", amount=parse_duration(rest))
+    if verb in ("stir", "chop", "turn on", "turn off", "open", "close"):
+        return Instruction(verb, obj(rest, "object"))
+    raise LanguageError(f"unsupported verb '{verb}'")  # pragma: no cover - VERBS is exhaustive
+
+
+def _split_relation(rest: str, relations: tuple[str, ...]) -> tuple[str, str, str] | None:
+    """Split 'X rel Y' at the first relation word that leaves both sides non-empty."""
+    best: tuple[int, str] | None = None
+    for rel in relations:
+        idx = rest.find(f" {rel} ")
+        if idx > 0 and (best is None or idx < best[0]):
+            best = (idx, rel)
+    if best is None:
+        return None
+    idx, rel = best
+    return rest[:idx], rel, rest[idx + len(rel) + 2:]
+
+
+def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | SubtaskCall:
+    """An instruction, or a subtask call `name(arg, arg)`."""
+    m = _CALL_RE.match(text.strip())
+    if m:
+        args = tuple(a.strip() for a in m.group(2).split(",") if a.strip())
+        lex = lexicon or Lexicon()
+        args = tuple(lex.canonical(a, "argument") for a in args)
+        return SubtaskCall(m.group(1), args)
+    return parse(text, lexicon)
+
+
+def _example(verb: str) -> str:
+    return {
+        "move to": "move to table", "pick up": "pick up cup", "put": "put cup on table",
+        "pour": "pour olive oil into sauce pan 2 tbsp", "stir": "stir sauce pan",
+        "chop": "chop mushrooms", "turn on": "turn on stove", "turn off": "turn off stove",
+        "open": "open refrigerator", "close": "close refrigerator",
+    }.get(verb, verb)
+
+
+def canonical_text(text: str, lexicon: Lexicon | None = None) -> str:
+    return parse(text, lexicon).text

@@ -1,0 +1,262 @@
+"""Scenario files: one TOML file per world, validated by pydantic.
+
+A scenario is data only — fixtures, movable objects, the verbs allowed, the rules, goals and the
+features perception exposes. Errors name the file, the field and the reason, because the people
+who write scenarios are robotics engineers editing a text file, not Python programmers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from executive.language import Lexicon
+from executive.vocabulary import VERBS
+
+SCENARIO_DIR = Path(os.environ.get("EXECUTIVE_SCENARIOS", Path(__file__).resolve().parents[1] / "scenarios"))
+
+Colour = tuple[float, float, float, float]
+NAMED_COLOURS: dict[str, Colour] = {
+    "red": (0.85, 0.1, 0.1, 1.0), "green": (0.1, 0.7, 0.2, 1.0), "blue": (0.1, 0.25, 0.9, 1.0),
+    "yellow": (0.95, 0.85, 0.1, 1.0), "purple": (0.55, 0.15, 0.7, 1.0), "turquoise": (0.1, 0.8, 0.8, 1.0),
+    "wood": (0.6, 0.45, 0.3, 1.0), "grey": (0.5, 0.5, 0.5, 1.0), "white": (0.95, 0.95, 0.95, 1.0),
+    "black": (0.1, 0.1, 0.1, 1.0), "brown": (0.45, 0.3, 0.15, 1.0), "silver": (0.75, 0.75, 0.78, 1.0),
+    "orange": (0.95, 0.55, 0.1, 1.0), "cream": (0.95, 0.9, 0.75, 1.0), "dark red": (0.5, 0.05, 0.1, 1.0),
+    "olive": (0.5, 0.5, 0.1, 1.0), "beige": (0.85, 0.78, 0.6, 1.0),
+}
+
+
+class ScenarioError(ValueError):
+    """A scenario file that cannot be used; the message names the file, the field and the reason."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _colour(value: object) -> Colour:
+    if isinstance(value, str):
+        if value not in NAMED_COLOURS:
+            raise ValueError(f"unknown colour '{value}'; named colours: {', '.join(sorted(NAMED_COLOURS))}"
+                             " (or give [r, g, b, a])")
+        return NAMED_COLOURS[value]
+    seq = list(value)  # type: ignore[arg-type]
+    if len(seq) == 3:
+        seq.append(1.0)
+    if len(seq) != 4 or not all(isinstance(c, (int, float)) and 0 <= c <= 1 for c in seq):
+        raise ValueError("a colour is a name or [r, g, b(, a)] with components in 0..1")
+    return tuple(float(c) for c in seq)  # type: ignore[return-value]
+
+
+FixtureKind = Literal["table", "peg", "bin", "surface", "counter", "shelf", "stove", "sink", "refrigerator",
+                      "placemat", "board", "area"]
+
+#: the relations a fixture of each kind accepts for `put`
+ACCEPTS: dict[str, tuple[str, ...]] = {
+    "table": ("on",), "peg": ("on",), "bin": ("in",), "surface": ("on",), "counter": ("on",),
+    "shelf": ("on",), "stove": ("on",), "sink": ("in",), "refrigerator": ("in",), "placemat": ("on",),
+    "board": ("on",), "area": ("on",),
+}
+
+
+class Fixture(_Strict):
+    """Something that stays put: a table, a peg, a bin, a stove…"""
+
+    name: str
+    kind: FixtureKind
+    size: tuple[float, float, float] = Field(description="full extents x, y, z in metres")
+    position: tuple[float, float] = Field(description="x, y of the centre (world frame, metres)")
+    on: str | None = Field(None, description="the fixture this one stands on (its top is our bottom)")
+    colour: Colour = NAMED_COLOURS["wood"]
+    wall: float = 0.01  # bins: wall thickness
+    room: str | None = None
+
+    @field_validator("colour", mode="before")
+    @classmethod
+    def _colour_value(cls, v: object) -> Colour:
+        return _colour(v)
+
+    @field_validator("size")
+    @classmethod
+    def _positive(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if min(v) <= 0:
+            raise ValueError("every extent must be > 0 metres")
+        return v
+
+    @property
+    def accepts(self) -> tuple[str, ...]:
+        return ACCEPTS[self.kind]
+
+
+class MovableObject(_Strict):
+    """Something the robot can pick up; `rank` orders sizes for stacking rules (larger = bigger)."""
+
+    name: str
+    shape: Literal["box", "cylinder"]
+    size: tuple[float, float, float] = Field(description="box: x, y, z; cylinder: diameter, diameter, height")
+    colour: Colour = NAMED_COLOURS["grey"]
+    on: str = Field(description="the fixture it starts on or in")
+    position: tuple[float, float] | None = Field(None, description="x, y on its fixture (default: the fixture's slot)")
+    rank: int = 0
+    mass: float = 0.2
+
+    @field_validator("colour", mode="before")
+    @classmethod
+    def _colour_value(cls, v: object) -> Colour:
+        return _colour(v)
+
+    @field_validator("size")
+    @classmethod
+    def _positive(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if min(v) <= 0:
+            raise ValueError("every extent must be > 0 metres")
+        return v
+
+
+class Robot(_Strict):
+    home: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    torso: float = 0.2
+    #: False when everything is within reach of the home pose (box sorting): pick up/put need no move to
+    move_required: bool = True
+    #: how far in front of a feature's centre the robot's base centre stands
+    standoff: float = 0.62
+
+
+class Rules(_Strict):
+    #: hanoi: only the top object of a stack moves, never a larger (rank) on a smaller
+    stacking: Literal["free", "hanoi"] = "free"
+    #: at most this many objects may rest on one peg/placemat-like fixture (0 = unlimited)
+    max_per_fixture: int = 0
+
+
+class Goal(_Strict):
+    description: str = ""
+    #: object → fixture it must end on/in
+    on: dict[str, str] = Field(default_factory=dict)
+
+
+class Scenario(_Strict):
+    name: str
+    description: str = ""
+    verbs: tuple[str, ...] = ("move to", "pick up", "put", "done")
+    robot: Robot = Robot()
+    fixtures: tuple[Fixture, ...]
+    objects: tuple[MovableObject, ...]
+    rules: Rules = Rules()
+    goals: dict[str, Goal]
+    default_goal: str
+    #: feature groups perception exposes: objects (where each is), grippers, robot (where it is)
+    features: tuple[Literal["objects", "grippers", "robot"], ...] = ("objects", "grippers", "robot")
+
+    @field_validator("verbs")
+    @classmethod
+    def _verbs(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        for verb in v:
+            if verb not in VERBS:
+                raise ValueError(f"unknown verb '{verb}'; valid verbs: {', '.join(VERBS)}")
+        if "done" not in v:
+            raise ValueError("the verbs must include 'done' (how an instructor ends a demonstration)")
+        return v
+
+    @model_validator(mode="after")
+    def _references(self) -> "Scenario":
+        fixtures = {f.name for f in self.fixtures}
+        objects = [o.name for o in self.objects]
+        names = list(fixtures) + objects
+        dupes = {n for n in names if names.count(n) > 1}
+        if dupes:
+            raise ValueError(f"names must be unique; repeated: {', '.join(sorted(dupes))}")
+        for i, f in enumerate(self.fixtures):
+            if f.on is not None and f.on not in fixtures:
+                raise ValueError(f"fixtures[{i}] ({f.name}).on: unknown fixture '{f.on}'; valid: {', '.join(sorted(fixtures))}")
+        for i, o in enumerate(self.objects):
+            if o.on not in fixtures:
+                raise ValueError(f"objects[{i}] ({o.name}).on: unknown fixture '{o.on}'; valid: {', '.join(sorted(fixtures))}")
+        if self.default_goal not in self.goals:
+            raise ValueError(f"default_goal: '{self.default_goal}' is not one of the goals: {', '.join(self.goals)}")
+        for gname, goal in self.goals.items():
+            for obj, fix in goal.on.items():
+                if obj not in objects:
+                    raise ValueError(f"goals.{gname}.on: unknown object '{obj}'; valid: {', '.join(objects)}")
+                if fix not in fixtures:
+                    raise ValueError(f"goals.{gname}.on.{obj}: unknown fixture '{fix}'; valid: {', '.join(sorted(fixtures))}")
+        return self
+
+    # -- queries -------------------------------------------------------------------------------
+    def fixture(self, name: str) -> Fixture:
+        for f in self.fixtures:
+            if f.name == name:
+                return f
+        raise KeyError(name)
+
+    def object(self, name: str) -> MovableObject:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+    @property
+    def object_names(self) -> list[str]:
+        return [o.name for o in self.objects]
+
+    @property
+    def fixture_names(self) -> list[str]:
+        return [f.name for f in self.fixtures]
+
+    def lexicon(self, subtasks: frozenset[str] = frozenset()) -> Lexicon:
+        return Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
+                       verbs=tuple(v for v in VERBS if v in self.verbs), subtasks=subtasks)
+
+    def goal(self, name: str | None = None) -> Goal:
+        key = name or self.default_goal
+        if key not in self.goals:
+            raise ScenarioError(f"unknown goal '{key}' for scenario {self.name}; valid goals: {', '.join(self.goals)}")
+        return self.goals[key]
+
+    def initial_placement(self, initial: dict[str, str] | None = None) -> dict[str, str]:
+        """Object → fixture after applying an `--initial` override; errors name what was wrong."""
+        placement = {o.name: o.on for o in self.objects}
+        for obj, fix in (initial or {}).items():
+            if obj not in placement:
+                close = ", ".join(self.object_names)
+                raise ScenarioError(f"initial: unknown object '{obj}'; movable objects in {self.name}: {close}")
+            if not isinstance(fix, str) or fix not in self.fixture_names:
+                raise ScenarioError(
+                    f"initial: '{obj}' cannot start on '{fix}'; fixtures in {self.name}: {', '.join(self.fixture_names)}")
+            placement[obj] = fix
+        return placement
+
+
+def scenario_path(name_or_path: str) -> Path:
+    p = Path(name_or_path)
+    if p.suffix and p.exists():
+        return p
+    candidate = SCENARIO_DIR / f"{name_or_path}.toml"
+    if candidate.exists():
+        return candidate
+    if p.exists():
+        return p
+    known = sorted(x.stem for x in SCENARIO_DIR.glob("*.toml"))
+    raise ScenarioError(f"unknown scenario '{name_or_path}'; known scenarios: {', '.join(known)} (or a path to a .toml file)")
+
+
+def load_scenario(name_or_path: str) -> Scenario:
+    path = scenario_path(name_or_path)
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh) if path.suffix == ".toml" else json.load(fh)
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+        raise ScenarioError(f"{path}: not valid {path.suffix[1:].upper()}: {exc}") from exc
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        lines = []
+        for err in exc.errors():
+            loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+            lines.append(f"{path}: {loc}: {err['msg']}")
+        raise ScenarioError("\n".join(lines)) from exc
