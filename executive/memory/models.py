@@ -31,6 +31,7 @@ class RecordInfo(BaseModel):
     finished: float | None = None
     summary: dict[str, Any] = Field(default_factory=dict)
     undo: int = 0
+    bad: int = 0  # stored steps refused as bad commands (the seed's measure); included in `steps`
 
     def protocol_json(self) -> dict[str, Any]:
         """The subset PROTOCOL.md promises for `library --json`; nothing more, so it stays stable."""
@@ -99,6 +100,10 @@ class Record(BaseModel):
     @property
     def undo(self) -> int:
         return self.info.undo
+
+    @property
+    def bad(self) -> int:
+        return self.info.bad
 
     @property
     def learnable_steps(self) -> list[Step]:

@@ -146,15 +146,16 @@ def finish(store: Store, rid: str, summary: Mapping[str, Any] | None) -> None:
 
 _INFO_SQL = (
     "SELECT r.id, r.kind, r.task, r.instructor, r.complete, r.scenario, r.created, r.finished,"
-    " r.summary, r.undo, (SELECT COUNT(*) FROM steps s WHERE s.record_id = r.id)"
+    " r.summary, r.undo, (SELECT COUNT(*) FROM steps s WHERE s.record_id = r.id),"
+    " (SELECT COUNT(*) FROM steps s WHERE s.record_id = r.id AND s.result = 'refused')"
     " FROM records r")
 
 
 def _info(row: tuple) -> RecordInfo:
-    rid, kind, task, instructor, complete, scenario, created, finished, summary, undo, n = row
+    rid, kind, task, instructor, complete, scenario, created, finished, summary, undo, n, bad = row
     return RecordInfo(id=rid, kind=kind, task=task, instructor=instructor, steps=n, complete=bool(complete),
                       scenario=scenario, created=created, finished=finished, summary=json.loads(summary),
-                      undo=undo)
+                      undo=undo, bad=bad)
 
 
 def infos(conn: sqlite3.Connection, task: str | None, kind: str | None) -> list[RecordInfo]:

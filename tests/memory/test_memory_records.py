@@ -83,7 +83,7 @@ def test_refused_steps_are_stored_and_counted_but_not_learnable(lib):
     assert [s.result for s in rec.steps] == ["success", "refused", "success"]
     assert rec.steps[1].reason == "left peg is a fixture"
     assert [s.index for s in rec.learnable_steps] == [0, 2]
-    assert lib.records()[0].steps == 3
+    assert (lib.records()[0].steps, lib.records()[0].bad, rec.bad) == (3, 1, 1)
 
 
 def test_undo_drops_newest_executed_step_skipping_refusals(lib):
