@@ -1,0 +1,109 @@
+"""Encoding of (state, option[, weight]) rows into integer matrices.
+
+Learning, scoring and EM all work on one integer matrix whose last column is the merged
+decision node (Figure 3.3), so a decision family is scored exactly like a chance family.
+Values keep their Python type (True, 1 and "1" are different values): domains are keyed by
+(type, value) because ``True == 1`` and ``hash(True) == hash(1)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Union
+
+import numpy as np
+
+Value = Union[str, bool, int]
+
+_TYPE_RANK = {bool: 0, int: 1, str: 2}
+
+
+def value_key(v: Value) -> tuple[Any, Value]:
+    """A hashable key that keeps bool, int and str apart."""
+    return (v.__class__, v)
+
+
+def sort_key(v: Value) -> tuple[int, Any]:
+    """Canonical order of a domain: bools, then ints, then strings."""
+    try:
+        return (_TYPE_RANK[v.__class__], v)
+    except KeyError:
+        raise TypeError(f"feature value {v!r} must be str, bool or int") from None
+
+
+def check_value(name: str, v: Any) -> None:
+    if v.__class__ not in _TYPE_RANK:
+        raise TypeError(
+            f"feature {name!r} has value {v!r} of type {type(v).__name__}; values must be str, bool or int")
+
+
+@dataclass
+class Encoded:
+    """Rows as codes: X[:, :-1] features (-1 missing), X[:, -1] the option, w the weights."""
+
+    features: tuple[str, ...]
+    domains: tuple[tuple[Value, ...], ...]
+    options: tuple[str, ...]
+    X: np.ndarray
+    w: np.ndarray
+
+    @property
+    def sizes(self) -> np.ndarray:
+        return np.array([len(d) for d in self.domains] + [len(self.options)], dtype=np.int64)
+
+    @property
+    def has_missing(self) -> bool:
+        return bool((self.X[:, :-1] < 0).any())
+
+
+def split_row(row: Sequence[Any]) -> tuple[Mapping[str, Any], str, float]:
+    if len(row) == 2:
+        state, option = row
+        weight = 1.0
+    elif len(row) == 3:
+        state, option, weight = row
+    else:
+        raise ValueError(f"a row is (state, option) or (state, option, weight), got {len(row)} items")
+    if not isinstance(option, str) or not option:
+        raise ValueError(f"an option is a non-empty text, got {option!r}")
+    weight = float(weight)
+    if not weight > 0 or not np.isfinite(weight):
+        raise ValueError(f"a row weight must be a positive number, got {weight!r}")
+    return state, option, weight
+
+
+def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None) -> Encoded:
+    """Domains are the values seen in the data, in canonical order; options likewise (sorted)."""
+    parsed = [split_row(r) for r in rows]
+    if not parsed:
+        raise ValueError("cannot learn from no rows: give at least one (state, option)")
+    if features is None:
+        names: set[str] = set()
+        for state, _, _ in parsed:
+            names.update(k for k, v in state.items() if v is not None)
+        features = sorted(names)
+    features = tuple(features)
+    if len(set(features)) != len(features):
+        raise ValueError("features must be distinct")
+    seen: list[dict[tuple, Value]] = [dict() for _ in features]
+    for state, _, _ in parsed:
+        for i, f in enumerate(features):
+            v = state.get(f)
+            if v is not None:
+                check_value(f, v)
+                seen[i].setdefault(value_key(v), v)
+    domains = tuple(tuple(sorted(s.values(), key=sort_key)) for s in seen)
+    options = tuple(sorted({o for _, o, _ in parsed}))
+    index = [{value_key(v): j for j, v in enumerate(d)} for d in domains]
+    opt_index = {o: j for j, o in enumerate(options)}
+    X = np.full((len(parsed), len(features) + 1), -1, dtype=np.int64)
+    w = np.empty(len(parsed))
+    for r, (state, option, weight) in enumerate(parsed):
+        for i, f in enumerate(features):
+            v = state.get(f)
+            if v is not None:
+                X[r, i] = index[i][value_key(v)]
+        X[r, -1] = opt_index[option]
+        w[r] = weight
+    return Encoded(features, domains, options, X, w)
