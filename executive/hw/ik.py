@@ -140,17 +140,24 @@ def _forearm_z(q):
 
 def solve(pos, lo, hi, seed, rng: np.random.Generator, *, rot=None, approach=None,
           elbow_weight: float = ELBOW_DROP_COST, grid: int = 301, restarts: int = 2,
-          limit: int = 8) -> np.ndarray:
+          limit: int = 8, local_first: bool = False) -> np.ndarray:
     """Up to `limit` solutions, best first (by `costs`); empty when none was found.
+
+    `local_first` looks only near the seed's shoulder pan before sweeping the whole range: right for
+    small steps along a path, where the nearest solution is always close to the seed.
 
     The pan grid is the first attempt; each restart adds seeded random pans, which matters only for
     targets whose feasible pan window is narrower than the grid step.
     """
     seed = np.asarray(seed, float)
     lo_p, hi_p = lo[0], hi[0]
-    pans = np.concatenate([np.linspace(lo_p, hi_p, grid),
-                           np.clip(seed[0] + np.linspace(-0.15, 0.15, 61), lo_p, hi_p)])
-    sols = candidates(pos, lo, hi, seed, pans, rot=rot, approach=approach)
+    near = np.clip(seed[0] + np.linspace(-0.15, 0.15, 61), lo_p, hi_p)
+    sols = np.zeros((0, 7))
+    if local_first:
+        sols = candidates(pos, lo, hi, seed, near, rot=rot, approach=approach)
+    if not len(sols):
+        pans = np.concatenate([np.linspace(lo_p, hi_p, grid), near])
+        sols = candidates(pos, lo, hi, seed, pans, rot=rot, approach=approach)
     for _ in range(restarts):
         if len(sols):
             break

@@ -171,7 +171,8 @@ class PR2:
         return _angle_between(trot, rot) < ANG_TOL
 
     def solve_ik(self, arm: str, pos, quat=None, *, q_seed=None,
-                 elbow_weight: float = ik.ELBOW_DROP_COST) -> np.ndarray | None:
+                 elbow_weight: float = ik.ELBOW_DROP_COST, local_first: bool = False
+                 ) -> np.ndarray | None:
         """Arm joints that put the tool frame at `pos` (world), or None if out of reach.
 
         `quat` (x, y, z, w) is the tool frame's world orientation; None asks for the gripper pointing
@@ -187,7 +188,7 @@ class PR2:
         local = root_r.T @ (target - root_p)
         rot = None if quat is None else _rot(quat)
         rng = np.random.default_rng(self.seed)
-        sols = ik.solve(local, lo, hi, seed, rng, elbow_weight=elbow_weight,
+        sols = ik.solve(local, lo, hi, seed, rng, elbow_weight=elbow_weight, local_first=local_first,
                         rot=None if rot is None else root_r.T @ rot,
                         approach=root_r.T @ DOWN if rot is None else None)
         for q in sols:
@@ -221,7 +222,7 @@ class PR2:
         path = [q]
         for i in range(1, steps + 1):
             nxt = self.solve_ik(arm, a + (b - a) * (i / steps), quat, q_seed=path[-1],
-                                elbow_weight=0.0)
+                                elbow_weight=0.0, local_first=True)
             if nxt is None or np.max(np.abs(nxt - path[-1])) > MAX_PATH_JUMP:
                 return None
             path.append(nxt)
