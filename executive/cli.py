@@ -1,0 +1,57 @@
+"""The `executive` command line: global options, then one subcommand module per command.
+
+Exit codes (PROTOCOL.md): 0 success, 2 usage or input error, 3 the robot needs help, 4 the task failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+EXIT_OK, EXIT_INPUT, EXIT_HELP, EXIT_FAILED = 0, 2, 3, 4
+
+#: subcommand modules under executive.commands, in the order `--help` lists them
+COMMANDS = ("run", "demonstrate", "learn", "execute", "library", "show", "log", "snapshot", "skills",
+            "teach", "correct", "interrupt", "watch", "demo")
+
+
+class InputError(Exception):
+    """Bad input from the user: printed on stderr, exit code 2."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="executive", description=__doc__.splitlines()[0])
+    parser.add_argument("--library", default=os.environ.get("EXECUTIVE_LIBRARY"),
+                        help="task library directory (default: $EXECUTIVE_LIBRARY or the user's data directory)")
+    parser.add_argument("--seed", type=int, default=0, help="seed for every random choice (default 0)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"executive.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"executive.commands.{name}":
+                continue  # not built yet
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help(sys.stderr)
+        return EXIT_INPUT
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"executive {args.command}: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

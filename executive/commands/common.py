@@ -1,0 +1,72 @@
+"""Helpers every command shares: opening the library and the scenario with input errors, JSON output."""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Any
+
+from executive.cli import InputError
+from executive.memory import Library, default_directory
+from executive.scenario import Scenario, ScenarioError, load_scenario
+
+
+def open_library(args) -> Library:
+    try:
+        return Library(args.library or default_directory())
+    except ValueError as exc:
+        raise InputError(str(exc)) from exc
+
+
+def scenario_arg(name: str) -> Scenario:
+    try:
+        return load_scenario(name)
+    except ScenarioError as exc:
+        raise InputError(str(exc)) from exc
+
+
+def parse_initial(text: str | None) -> dict[str, str] | None:
+    if text is None:
+        return None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"--initial is not valid JSON ({exc.msg}); give an object like "
+                         '{"blue disk": "middle peg"}') from exc
+    if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
+        raise InputError('--initial must be a JSON object from object name to fixture name, e.g. {"blue disk": "middle peg"}')
+    return data
+
+
+def emit(obj: Any) -> None:
+    sys.stdout.write(json.dumps(obj, sort_keys=False) + "\n")
+    sys.stdout.flush()
+
+
+def add_world_options(p) -> None:
+    p.add_argument("--goal", help="which of the scenario's goals (e.g. box_sorting: 'sheet 2'; default: the scenario's)")
+    p.add_argument("--gui", action="store_true", help="open a PyBullet window (needs a display)")
+    p.add_argument("--grasp-failure", type=float, default=0.0, metavar="P",
+                   help="seeded probability that a grasp slips (reliability tests; default 0)")
+    p.add_argument("--misdetection", type=float, default=0.0, metavar="P",
+                   help="seeded probability that perception misplaces an object (default 0)")
+
+
+def noise_from(args):
+    from executive.hw.world import Noise
+    for name in ("grasp_failure", "misdetection"):
+        value = getattr(args, name, 0.0)
+        if not 0.0 <= value <= 1.0:
+            raise InputError(f"--{name.replace('_', '-')} must be a probability in 0..1, got {value}")
+    return Noise(grasp_failure=args.grasp_failure, misdetection=args.misdetection)
+
+
+def make_world(scenario: Scenario, args, *, initial=None, goal=None, seed=None):
+    """A fresh world; scenario-level input errors (unknown object, fixture or goal) become InputError."""
+    from executive.hw.world import World
+    try:
+        return World(scenario, initial=initial, goal=goal if goal is not None else getattr(args, "goal", None),
+                     seed=args.seed if seed is None else seed, noise=noise_from(args),
+                     gui=getattr(args, "gui", False))
+    except ScenarioError as exc:
+        raise InputError(str(exc)) from exc
