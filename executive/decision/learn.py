@@ -109,16 +109,20 @@ def fit(rows: Sequence[tuple], *, parents: Mapping[str, Sequence[str]], decision
     return _build(enc, structure, Xe, we, prior)
 
 
-def structure_score(rows: Sequence[tuple], diagram: InfluenceDiagram, *, score: str = "bic",
-                    prior: float = 1.0, include_decision: bool = True) -> float:
-    """The score of `diagram`'s structure on complete `rows` (natural log), for comparisons."""
-    enc = encode(rows, diagram.features)
+def structure_score(rows: Sequence[tuple], parents: Mapping[str, Sequence[str]],
+                    decision_parents: Sequence[str] | None = None, *, features: Sequence[str] | None = None,
+                    score: str = "bic", prior: float = 1.0) -> float:
+    """Score (natural log) of a structure on complete rows; the decision family only if given.
+
+    Used to compare our search with other learners on the same data and domains.
+    """
+    enc = encode(rows, features)
     if enc.has_missing:
         raise ValueError("structure_score needs complete rows")
     pos = {f: i for i, f in enumerate(enc.features)}
     nf = len(enc.features)
-    structure = {pos[f]: [pos[p] for p in diagram.parents(f)] for f in enc.features}
-    if include_decision:
-        structure[nf] = [pos[p] for p in diagram.decision_parents]
+    structure = {pos[f]: [pos[p] for p in parents.get(f, ())] for f in enc.features}
+    if decision_parents is not None:
+        structure[nf] = [pos[p] for p in decision_parents]
     scorer = FamilyScorer(enc.X, enc.w, enc.sizes, score, prior)
     return total_score(scorer, structure)
