@@ -68,6 +68,8 @@ class PR2:
         self._fingers = {a: [self.joint_index[f"{pre[a]}_gripper_{f}_finger_joint"] for f in "lr"]
                          for a in self.ARMS}
         self._torso = self.joint_index["torso_lift_joint"]
+        # motor strength: the torso carries the whole upper body; fingers must not crush
+        self._force = {self._torso: 1e5, **{j: 100.0 for a in self.ARMS for j in self._fingers[a]}}
         self._pan, self._tilt = self.joint_index["head_pan_joint"], self.joint_index["head_tilt_joint"]
         self._camera = self.link_index["head_camera_link"]
         first = {a: self.link_index[f"{pre[a]}_shoulder_pan_link"] for a in self.ARMS}
@@ -95,7 +97,8 @@ class PR2:
             p.resetJointState(self.body, j, v, 0.0, physicsClientId=self.client)
         if hold:
             p.setJointMotorControlArray(self.body, list(joints), p.POSITION_CONTROL,
-                                        targetPositions=values, forces=[500.0] * len(values),
+                                        targetPositions=values,
+                                        forces=[self._force.get(j, 1000.0) for j in joints],
                                         physicsClientId=self.client)
 
     def hold(self) -> None:

@@ -291,3 +291,29 @@ def test_camera_sees_a_coloured_box_it_looks_at(robot, client):
     img = robot.camera_image(160, 120)
     assert ((img[:, :, 1] > 150) & (img[:, :, 0] < 60)).sum() == 0
     p.removeBody(box, physicsClientId=client)
+
+
+# --- physics -------------------------------------------------------------------------------------
+def test_robot_holds_still_while_physics_settles(robot, client):
+    p.setGravity(0, 0, -9.81, physicsClientId=client)
+    q = robot.solve_ik("left", (0.7, 0.2, 0.8))
+    robot.set_arm_q("left", q)
+    tool = robot.tool_pose("left")[0]
+    before = _everything(robot)
+    for _ in range(240):
+        p.stepSimulation(physicsClientId=client)
+    assert np.linalg.norm(robot.tool_pose("left")[0] - tool) < 1e-3
+    assert _everything(robot)[1] == pytest.approx(before[1], abs=1e-3)
+
+
+def test_hold_reissues_motor_targets_after_restore_state(robot, client):
+    p.setGravity(0, 0, -9.81, physicsClientId=client)
+    state = p.saveState(physicsClientId=client)
+    saved = robot.arm_q("left")
+    robot.set_arm_q("left", robot.solve_ik("left", (0.7, 0.2, 0.8)))
+    p.restoreState(state, physicsClientId=client)
+    robot.hold()
+    for _ in range(120):
+        p.stepSimulation(physicsClientId=client)
+    assert robot.arm_q("left") == pytest.approx(saved, abs=1e-3)
+    p.removeState(state, physicsClientId=client)
