@@ -68,5 +68,6 @@ def pyagrum_solve(pid: gum.InfluenceDiagram, evidence: dict) -> tuple[float, str
     labels = [var.label(i) for i in range(var.domainSize())]
     utils = {lab: float(eu[{"action": lab}]) for lab in labels}
     pol = ie.optimalDecision("action")
-    best = max(labels, key=lambda lab: float(pol[{"action": lab}]))
+    at = {k: str(v) for k, v in evidence.items() if k in pol.names}
+    best = max(labels, key=lambda lab: float(pol[dict(at, action=lab)]))
     return meu, best, utils
