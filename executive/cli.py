@@ -10,15 +10,11 @@ import importlib
 import os
 import sys
 
-EXIT_OK, EXIT_INPUT, EXIT_HELP, EXIT_FAILED = 0, 2, 3, 4
+from executive.errors import EXIT_FAILED, EXIT_HELP, EXIT_INPUT, EXIT_OK, InputError  # noqa: F401
 
 #: subcommand modules under executive.commands, in the order `--help` lists them
 COMMANDS = ("run", "demonstrate", "learn", "execute", "library", "show", "log", "snapshot", "skills",
             "teach", "correct", "interrupt", "watch", "demo")
-
-
-class InputError(Exception):
-    """Bad input from the user: printed on stderr, exit code 2."""
 
 
 def build_parser() -> argparse.ArgumentParser:

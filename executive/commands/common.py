@@ -6,7 +6,7 @@ import json
 import sys
 from typing import Any
 
-from executive.cli import InputError
+from executive.errors import InputError
 from executive.memory import Library, default_directory
 from executive.scenario import Scenario, ScenarioError, load_scenario
 

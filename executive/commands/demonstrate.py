@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from executive.cli import EXIT_INPUT, InputError
+from executive.errors import EXIT_INPUT, InputError
 from executive.commands.common import add_world_options, emit, make_world, open_library, scenario_arg
 from executive.session.script import ScriptError, read_script
 from executive.session.teaching import TeachingSession

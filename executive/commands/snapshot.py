@@ -7,7 +7,7 @@ import zlib
 
 import numpy as np
 
-from executive.cli import InputError
+from executive.errors import InputError
 from executive.commands.common import add_world_options, make_world, parse_initial, scenario_arg
 
 
