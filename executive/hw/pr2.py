@@ -284,6 +284,31 @@ class PR2:
                     hits.append((self.link_name[link], other))
         return hits
 
+    def self_collisions(self, arm: str | None = None, *, margin: float = 0.0) -> list[tuple[str, str]]:
+        """(arm link, robot link) pairs closer than `margin`: an arm against the other arm or the
+        body (base, torso, head). PyBullet does not check these unless asked; the shoulder pan
+        link's overlap with the torso it is mounted in is by construction and not reported."""
+        arms = self.ARMS if arm is None else (arm,)
+        for a in arms:
+            self._check_arm(a)
+        body = [-1, self._torso, self._pan, self._tilt]
+        hits: list[tuple[str, str]] = []
+        done: set[frozenset[int]] = set()
+        for a in arms:
+            other = self._arm_links["right" if a == "left" else "left"]
+            mount = self.link_index[f"{model.PREFIX[a]}_shoulder_pan_link"]
+            for i in sorted(self._arm_links[a]):
+                for j in [*body, *sorted(other)]:
+                    pair = frozenset((i, j))
+                    if pair in done or (i == mount and j == self._torso):
+                        continue
+                    done.add(pair)
+                    pts = p.getClosestPoints(self.body, self.body, margin, linkIndexA=i,
+                                             linkIndexB=j, physicsClientId=self.client)
+                    if any(pt[8] < margin for pt in pts):
+                        hits.append((self.link_name[i], self.link_name[j]))
+        return hits
+
     # --- head and camera ------------------------------------------------------------------------
     def look_at(self, point) -> None:
         """Pan and tilt the head so that the camera's optical axis passes through `point`."""

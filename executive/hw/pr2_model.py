@@ -129,7 +129,7 @@ def _base() -> list[str]:
               Shape("box", (BASE_COLLISION_SIZE, BASE_COLLISION_SIZE, h), (0, 0, 0.06 + h / 2),
                     visual=False),
               # the fixed lower column the torso slides over
-              Shape("box", (0.24, 0.3, 0.5), (SHOULDER_X - 0.2, 0, BASE_TOP + 0.25), color=DARK)]
+              Shape("box", (0.22, 0.28, 0.5), (SHOULDER_X - 0.22, 0, BASE_TOP + 0.25), color=DARK)]
     for sx in (-1, 1):
         for sy in (-1, 1):
             shapes.append(Shape("cylinder", (0.06, 0.04), (sx * c, sy * c, 0.06),
@@ -140,7 +140,8 @@ def _base() -> list[str]:
 def _torso_and_head() -> list[str]:
     parts = [
         _link("torso_lift_link", 20.0, [
-            Shape("box", (0.3, 0.56, 0.5), (-0.2, 0, -0.05)),
+            # behind and between the shoulders, so no arm pose is inside it by construction
+            Shape("box", (0.26, 0.32, 0.5), (-0.22, 0, -0.05)),
             Shape("box", (0.2, 0.1, 0.12), (-0.16, 0, 0.26), color=GREY)]),   # neck
         _joint("torso_lift_joint", "prismatic", "base_link", "torso_lift_link",
                (SHOULDER_X, 0, SHOULDER_Z0), (0, 0, 1), TORSO_TRAVEL, effort=10000.0),

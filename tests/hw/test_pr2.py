@@ -317,3 +317,23 @@ def test_hold_reissues_motor_targets_after_restore_state(robot, client):
         p.stepSimulation(physicsClientId=client)
     assert robot.arm_q("left") == pytest.approx(saved, abs=1e-3)
     p.removeState(state, physicsClientId=client)
+
+
+def test_self_collisions_flag_crossed_arms_but_not_home_or_near_arm_reaches(robot):
+    for torso in (0.0, 0.31):
+        robot.set_torso(torso)
+        robot.home()
+        assert robot.self_collisions(margin=0.01) == []
+    robot.set_torso(0.2)
+    for target in _targets(n_side=3, seed=5):
+        arm = "left" if target[1] >= 0 else "right"
+        robot.home()
+        robot.set_arm_q(arm, robot.solve_ik(arm, target))
+        assert robot.self_collisions(arm) == []
+    robot.home()
+    spot = np.array([0.55, 0.0, 0.85])                 # both grippers at the same point
+    for arm in robot.ARMS:
+        robot.set_arm_q(arm, robot.solve_ik(arm, spot))
+    hits = robot.self_collisions()
+    assert any(a.startswith("l_") and b.startswith("r_") or a.startswith("r_") and b.startswith("l_")
+               for a, b in hits)
