@@ -154,12 +154,12 @@ class PR2:
     def _arm_root(self, arm: str) -> tuple[np.ndarray, np.ndarray]:
         """World pose (position, rotation) of the frame `ik` works in: the shoulder pan axis at
         the torso link's height."""
-        pos, quat = self._link_frame(self.joint_index["torso_lift_joint"])
+        pos, quat = self._link_frame(self._torso)
         rot = _rot(quat)
         side = 1.0 if arm == "left" else -1.0
         return pos + rot @ np.array([0.0, side * model.SHOULDER_Y, 0.0]), rot
 
-    def _fk_error(self, arm: str, q: np.ndarray, pos: np.ndarray, rot: np.ndarray | None) -> bool:
+    def _fk_ok(self, arm: str, q: np.ndarray, pos: np.ndarray, rot: np.ndarray | None) -> bool:
         """Whether PyBullet's own forward kinematics puts the tool on target (q applied briefly)."""
         joints = self._arm_joints[arm]
         saved = self._get(joints)
@@ -181,7 +181,9 @@ class PR2:
         `quat` (x, y, z, w) is the tool frame's world orientation; None asks for the gripper pointing
         straight down with free yaw (the wrist roll then stays where the seed has it). Among all
         solutions the one nearest `q_seed` (default: the arm's current joints) wins, with the elbow
-        kept up. Nothing on the robot moves.
+        kept up (`elbow_weight` 0 turns that preference off). `local_first` searches near the
+        seed's shoulder pan before the whole range (for small steps along a path). Every answer is
+        checked by PyBullet's forward kinematics (5 mm, 0.05 rad). Nothing on the robot moves.
         """
         self._check_arm(arm)
         lo, hi = self._limits[arm]
@@ -195,7 +197,7 @@ class PR2:
                         rot=None if rot is None else root_r.T @ rot,
                         approach=root_r.T @ DOWN if rot is None else None)
         for q in sols:
-            if self._fk_error(arm, q, target, rot):
+            if self._fk_ok(arm, q, target, rot):
                 return q
         return None
 
