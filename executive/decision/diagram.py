@@ -81,6 +81,8 @@ class InfluenceDiagram:
         seen_w = dc.sum(axis=-1)
         self._seen = seen_w > 0
         self._utility = _normalise(dc, 0.0)
+        self._pa_idx = {self._pos[f]: [self._pos[p] for p in self._parents[f]] for f in self._features}
+        self._cpt_idx = {self._pos[f]: self._cpts[f] for f in self._features}
         self._build_lookup()
 
     # -- structure -------------------------------------------------------------------------
@@ -219,9 +221,7 @@ class InfluenceDiagram:
         index = tuple(obs[p] if p in obs else slice(None) for p in dpos)
         if not self._dcounts[index].sum() > 0:
             return self._make(self._unknown)
-        parents = {self._pos[f]: [self._pos[p] for p in self._parents[f]] for f in self._features}
-        cpts = {self._pos[f]: self._cpts[f] for f in self._features}
-        post = posterior(parents, cpts, missing, obs)
+        post = posterior(self._pa_idx, self._cpt_idx, missing, obs)
         if post is None:
             return self._make(self._unknown)
         util = self._utility[index]  # axes: missing parents (in dpos order) …, option

@@ -124,8 +124,10 @@ class Reproduction:
         """Demonstration weight at states whose decision this parent set would change."""
         if len(self.states) == 0:
             return 0.0
-        cfg, inv = np.unique(self.states[:, list(parents)], axis=0, return_inverse=True) if parents \
-            else (None, np.zeros(len(self.states), dtype=np.int64))
+        code = np.zeros(len(self.states), dtype=np.int64)
+        for p in parents:
+            code = code * int(self.sizes[p]) + self.states[:, p]
+        _, inv = np.unique(code, return_inverse=True)
         inv = inv.reshape(-1)
         grouped = np.zeros((int(inv.max()) + 1, self.counts.shape[1]))
         np.add.at(grouped, inv, self.counts)
