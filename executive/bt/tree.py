@@ -1,13 +1,15 @@
 """The executive's behaviour tree and the runner that ticks it.
 
-    Execute instruction (Sequence, memory)
-    ├── Next instruction        (InstructionSource: the instructor's queue)
-    └── Dispatch (Selector)
+    Executive (Sequence, no memory: the guard is re-checked every tick)
+    ├── Not paused?             (interrupt guard: fails while paused → the running leaf is halted)
+    └── Step (Sequence, memory)
+        ├── Next instruction    (InstructionSource: the instructor's queue) — or Decide (autonomous)
+        └── Dispatch (Selector)
         ├── move to (Sequence) ── move to? ── move to   (IsVerb guard, SkillLeaf)
         ├── pick up (Sequence) ── pick up? ── pick up
         └── …one branch per basis behaviour the scenario allows
 
-One pass of the root runs one instruction. The runner ticks until the root leaves RUNNING and
+One pass of Step runs one instruction. The runner ticks until the root leaves RUNNING and
 returns the Outcome the leaf wrote; `halt()` pre-empts the running leaf (its terminate runs).
 """
 
@@ -26,9 +28,27 @@ from executive.vocabulary import Instruction
 _ids = itertools.count()
 
 
-def build_tree(world: World, *, slices_per_tick: int = 1) -> tuple[py_trees.behaviour.Behaviour, InstructionSource, str]:
-    namespace = f"{NAMESPACE}/tree{next(_ids)}"
-    source = InstructionSource(namespace=namespace)
+class NotPaused(py_trees.behaviour.Behaviour):
+    """The interrupt guard: FAILURE while `paused` is set on the blackboard."""
+
+    def __init__(self, namespace: str) -> None:
+        super().__init__("Not paused?")
+        self.bb = py_trees.blackboard.Client(name=self.name, namespace=namespace)
+        self.bb.register_key(key="paused", access=py_trees.common.Access.WRITE)
+        self.bb.paused = False
+
+    def update(self) -> Status:
+        return Status.FAILURE if self.bb.paused else Status.SUCCESS
+
+
+def new_namespace() -> str:
+    return f"{NAMESPACE}/tree{next(_ids)}"
+
+
+def build_tree(world: World, *, slices_per_tick: int = 1, source: py_trees.behaviour.Behaviour | None = None,
+               namespace: str | None = None) -> tuple[py_trees.behaviour.Behaviour, py_trees.behaviour.Behaviour, str]:
+    namespace = namespace or new_namespace()
+    source = source or InstructionSource(namespace=namespace)
     branches = []
     for verb in world.scenario.verbs:
         if verb not in SKILLS:
@@ -38,20 +58,36 @@ def build_tree(world: World, *, slices_per_tick: int = 1) -> tuple[py_trees.beha
             SkillLeaf(verb, world, slices_per_tick=slices_per_tick, namespace=namespace)])
         branches.append(branch)
     dispatch = py_trees.composites.Selector("Dispatch", memory=False, children=branches)
-    root = py_trees.composites.Sequence("Execute instruction", memory=True, children=[source, dispatch])
+    step = py_trees.composites.Sequence("Step", memory=True, children=[source, dispatch])
+    root = py_trees.composites.Sequence("Executive", memory=False, children=[NotPaused(namespace), step])
     return root, source, namespace
 
 
 class Runner:
     """Owns one tree over one world; runs instructions through it tick by tick."""
 
-    def __init__(self, world: World, *, slices_per_tick: int = 4) -> None:
+    def __init__(self, world: World, *, slices_per_tick: int = 4, source=None, namespace: str | None = None) -> None:
         self.world = world
-        self.root, self.source, self.namespace = build_tree(world, slices_per_tick=slices_per_tick)
+        self.root, self.source, self.namespace = build_tree(world, slices_per_tick=slices_per_tick, source=source,
+                                                            namespace=namespace)
+        self.step_node = self.root.children[1]
         self.tree = py_trees.trees.BehaviourTree(self.root)
         self.bb = py_trees.blackboard.Client(name="runner", namespace=self.namespace)
-        self.bb.register_key(key="outcome", access=py_trees.common.Access.WRITE)
+        for key in ("outcome", "paused", "state"):
+            self.bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+        self.bb.outcome = None
         self.ticks = 0
+
+    @property
+    def paused(self) -> bool:
+        return bool(self.bb.paused)
+
+    def pause(self) -> None:
+        """Set the guard; the next tick halts the running leaf (terminate(INVALID))."""
+        self.bb.paused = True
+
+    def resume(self) -> None:
+        self.bb.paused = False
 
     def unsupported(self, instruction: Instruction) -> str | None:
         if instruction.verb not in self.world.scenario.verbs:
@@ -70,7 +106,8 @@ class Runner:
         return self.root.status
 
     def busy(self) -> bool:
-        return self.root.status == Status.RUNNING and self.source.status != Status.RUNNING
+        """A leaf is running (not merely waiting for an instruction or an answer)."""
+        return self.step_node.status == Status.RUNNING and self.source.status != Status.RUNNING
 
     def outcome(self) -> Outcome | None:
         return self.bb.outcome
@@ -81,17 +118,21 @@ class Runner:
         if reason:
             return Outcome(instruction, "refused", reason)
         self.submit(instruction)
+        status = Status.INVALID
         for _ in range(max_ticks):
             status = self.tick()
-            if status != Status.RUNNING:
+            if self.step_node.status != Status.RUNNING:
                 break
         out = self.outcome()
         if out is None:
             return Outcome(instruction, "failed", f"the tree ended {status.value} without an outcome")
         return out
 
+    def step_done(self) -> bool:
+        return self.step_node.status in (Status.SUCCESS, Status.FAILURE)
+
     def halt(self) -> None:
-        """Pre-empt whatever is running (terminate(INVALID) reaches the leaf)."""
+        """Pre-empt whatever is running now (terminate(INVALID) reaches the leaf)."""
         self.root.stop(Status.INVALID)
 
     def show(self) -> str:

@@ -1,0 +1,232 @@
+"""An autonomous run: the Decide node drives the tree; help requests, corrections and interrupts.
+
+Used by `executive execute` (in-process, as fast as it can; a help request ends the run with
+`needs_help`) and by the daemon (ticked on its clock; a help request waits for a correction).
+Every Step is written to the library when it ends; help requests, corrections and interrupts are
+events of the execution record, so a run can be replayed and inspected afterwards.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from py_trees.common import Status
+
+from executive.bt.decide import Decide
+from executive.bt.tree import Runner, new_namespace
+from executive.decision.policy import Choice, Frame
+from executive.hw.perception import perceive, true_placement
+from executive.hw.world import Snapshot, World
+from executive.language import LanguageError, parse
+from executive.memory import Library
+from executive.vocabulary import Step
+
+Notify = Callable[[str, str, dict], None]  # (feedback kind, text, data)
+
+
+@dataclass
+class _Taken:
+    snapshot: Snapshot
+    stack: list[Frame]
+    step: Step
+    state: dict
+
+
+@dataclass
+class RunResult:
+    outcome: str = "running"  # success | needs_help | failed | stopped | running
+    reason: str | None = None
+    options: list[str] = field(default_factory=list)
+
+
+class ExecutionSession:
+    def __init__(self, world: World, policy, library: Library | None, *, task: str, scenario: str,
+                 instructor: str | None = None, max_steps: int = 200, wait_for_help: bool = False,
+                 notify: Notify | None = None, on_diagram_update: Callable[[str, object], None] | None = None,
+                 slices_per_tick: int = 4, meta: dict | None = None) -> None:
+        self.world = world
+        self.policy = policy
+        self.library = library
+        self.task = task
+        self.scenario = scenario
+        self.instructor = instructor
+        self.max_steps = max_steps
+        self.wait_for_help = wait_for_help
+        self.notify = notify or (lambda kind, text, data: None)
+        self.on_diagram_update = on_diagram_update
+        self.meta = meta or {}
+        namespace = new_namespace()
+        self.decide = Decide(policy, world.scenario.lexicon(), namespace=namespace, on_help=self._on_help)
+        self.runner = Runner(world, slices_per_tick=slices_per_tick, source=self.decide, namespace=namespace)
+        self.result = RunResult()
+        self.steps: list[Step] = []
+        self.taken: list[_Taken] = []
+        self.record_id: str | None = None
+        self._pending: _Taken | None = None  # snapshot/state at the start of the step now in progress
+        self._help_state: dict | None = None
+        self._help_stack: list[Frame] | None = None
+        self.started = time.time()
+
+    # -- lifecycle ------------------------------------------------------------------------------
+    def start(self) -> str | None:
+        self.initial_state = perceive(self.world).to_dict()
+        if self.library is not None:
+            self.record_id = self.library.start_record("execution", self.task, self.scenario, self.instructor,
+                                                       self.initial_state, self.meta)
+        return self.record_id
+
+    @property
+    def finished(self) -> bool:
+        return self.result.outcome != "running"
+
+    @property
+    def waiting(self) -> bool:
+        return self.decide.help is not None
+
+    def _event(self, kind: str, data: dict) -> None:
+        if self.library is not None and self.record_id is not None:
+            self.library.add_event(self.record_id, kind, data)
+
+    def _on_help(self, choice: Choice, stack: list[Frame]) -> None:
+        self._help_state = self._pending.state if self._pending else perceive(self.world).to_dict()
+        self._help_stack = stack
+        data = {"reason": choice.kind, "options": list(choice.options), "diagram": choice.diagram,
+                "state": self._help_state}
+        self._event("help", data)
+        text = ("ambiguous: the best options tie: " + ", ".join(choice.options)) if choice.kind == "ambiguous" \
+            else "unknown state: no demonstration covers this state"
+        self.notify("help", text, data)
+        if not self.wait_for_help:
+            self._finish("needs_help", choice.kind, list(choice.options))
+
+    def tick(self) -> str:
+        """One tree tick; returns the run's outcome so far (`running` until it ends)."""
+        if self.finished or self.runner.paused:
+            return self.result.outcome
+        if self.runner.step_node.status != Status.RUNNING:
+            state = perceive(self.world)
+            self.runner.bb.state = state
+            self._pending = _Taken(self.world.snapshot(), list(self.decide.stack), None, state.to_dict())  # type: ignore[arg-type]
+        self.runner.tick()
+        if not self.finished and self.runner.step_done():
+            self._step_ended()
+        return self.result.outcome
+
+    def run(self, max_ticks: int = 1_000_000) -> RunResult:
+        for _ in range(max_ticks):
+            if self.tick() != "running":
+                break
+        return self.result
+
+    def _step_ended(self) -> None:
+        bb = self.decide.bb
+        outcome = self.runner.outcome()
+        instruction = bb.instruction
+        after = perceive(self.world).to_dict()
+        status = outcome.status if outcome else "failed"
+        step = Step(index=len(self.steps), instruction=instruction.text, chosen_by=bb.chosen_by,
+                    instructor=self.instructor if bb.chosen_by == "instructor" else None,
+                    result=status, reason=outcome.reason if outcome else None,
+                    state_before=self._pending.state if self._pending else after, state_after=after,
+                    retries=outcome.retries if outcome else 0, started_at=time.time(), parent=bb.parent)
+        self.steps.append(step)
+        if self.library is not None and self.record_id is not None:
+            self.library.append_step(self.record_id, step)
+        assert self._pending is not None
+        self.taken.append(_Taken(self._pending.snapshot, self._pending.stack, step, self._pending.state))
+        kind = "success" if status == "success" else "error"
+        self.notify(kind, f"{instruction.text}: {status}" + (f" ({step.reason})" if step.reason else ""),
+                    {"step": step.index, "instruction": instruction.text, "chosen_by": step.chosen_by,
+                     "result": status, "reason": step.reason})
+        if status == "refused":
+            self._finish("failed", "precondition")
+        elif status == "failed":
+            self._finish("failed", "postcondition" if step.reason and step.reason != "halted" else "failed")
+        elif bb.finished:
+            self._finish("success", None)
+        elif len(self.steps) >= self.max_steps:
+            self._finish("failed", "max_steps")
+
+    def _finish(self, outcome: str, reason: str | None, options: list[str] | None = None) -> None:
+        self.result = RunResult(outcome, reason, options or [])
+        if self.library is not None and self.record_id is not None:
+            self.library.finish(self.record_id, self.to_json())
+
+    # -- operator commands ------------------------------------------------------------------------
+    def correct(self, text: str, instructor: str | None = None) -> str | None:
+        """Answer the help request, or replace the step just taken. Returns an error text or None."""
+        if self.finished and self.result.outcome != "needs_help":
+            return f"no autonomous run in progress (the last one ended {self.result.outcome})"
+        try:
+            instruction = parse(text, self.world.scenario.lexicon())
+        except LanguageError as exc:
+            return str(exc)
+        text = instruction.text
+        if self.waiting:
+            state, stack = self._help_state or {}, self._help_stack or list(self.decide.stack)
+            changed = self.policy.correct(state, stack, text, None)
+            self._event("correction", {"text": text, "instructor": instructor, "answers": "help", "state": state})
+            self.decide.give_answer(text)
+        else:
+            if self.runner.busy():
+                self.runner.halt()
+                base = self._pending
+                wrong = self.decide.bb.instruction.text
+            elif self.taken:
+                base = self.taken.pop()
+                wrong = base.step.instruction
+                if self.library is not None and self.record_id is not None:
+                    self.library.drop_last_step(self.record_id)
+                self.steps.remove(base.step)
+            else:
+                return "nothing to correct yet: the robot has not taken a step"
+            assert base is not None
+            self.world.restore(base.snapshot)
+            self.decide.stack = list(base.stack)
+            self.decide.bb.finished = False
+            changed = self.policy.correct(base.state, base.stack, text, wrong)
+            self._event("correction", {"text": text, "instructor": instructor, "replaces": wrong, "state": base.state})
+            self.decide.give_answer(text)
+            self.runner.root.stop(Status.INVALID)
+        if self.result.outcome == "needs_help":
+            self.result = RunResult()
+        for name in changed:
+            if self.on_diagram_update is not None:
+                self.on_diagram_update(name, self.policy.diagrams[name])
+        return None
+
+    def pause(self) -> None:
+        self.runner.pause()
+        if self.runner.busy() or self.runner.step_node.status == Status.RUNNING:
+            self.runner.tick()  # the guard fails: the running leaf is halted now
+        self._event("interrupt", {"action": "pause"})
+
+    def resume(self) -> None:
+        """Re-run the halted step from the consistent state before it."""
+        halted = self.runner.outcome()
+        if halted is not None and halted.reason == "halted" and self._pending is not None:
+            self.world.restore(self._pending.snapshot)
+            self.decide.give_answer(halted.instruction.text, self.decide.bb.chosen_by)
+        self.runner.resume()
+        self._event("interrupt", {"action": "resume"})
+
+    def stop(self) -> None:
+        if self.runner.busy():
+            self.runner.halt()
+        self._event("interrupt", {"action": "stop"})
+        self._finish("stopped", None)
+
+    # -- output -------------------------------------------------------------------------------------
+    def to_json(self) -> dict:
+        """The `execute --json` object of PROTOCOL.md."""
+        return {
+            "outcome": self.result.outcome,
+            "goal_reached": self.world.goal_reached(),
+            "reason": self.result.reason,
+            "options": list(self.result.options),
+            "steps": [{"instruction": s.instruction, "chosen_by": s.chosen_by, "result": s.result}
+                      for s in self.steps],
+            "final_state": true_placement(self.world),
+        }
