@@ -1,0 +1,215 @@
+"""The client side of the link, used by the CLI's teaching commands, the tests and the benches.
+
+Everything that waits, waits on an event Zenoh delivers (a liveliness change, a reply, a sample),
+never on a sleep: the liveliness subscriber tells us the daemon is up or gone, and publications
+are queued as they arrive so a caller can wait for "the success for my command" without racing.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import queue
+import threading
+import time
+from collections.abc import Callable, Iterator, Mapping
+from typing import Any
+
+import zenoh
+
+from executive.link.config import make_config
+from executive.link.keys import DEFAULT_ROBOT, Keys
+
+log = logging.getLogger("executive.link")
+_JSON = zenoh.Encoding.APPLICATION_JSON
+
+Message = dict[str, Any]
+Predicate = Callable[[Message], bool]
+
+
+class NoReply(TimeoutError):
+    """No daemon answered a command in time (none running, another robot name, another endpoint)."""
+
+
+class Subscription:
+    """Publications of one key, decoded and queued in arrival order (thread-safe)."""
+
+    def __init__(self, session: zenoh.Session, key: str) -> None:
+        self.key = key
+        self._queue: queue.Queue[Message] = queue.Queue()
+        self._sub = session.declare_subscriber(key, self._on_sample)
+
+    def _on_sample(self, sample: zenoh.Sample) -> None:
+        try:
+            self._queue.put(json.loads(sample.payload.to_bytes()))
+        except Exception:  # a foreign publisher's garbage must not kill Zenoh's thread
+            log.warning("undecodable sample on %s", self.key, exc_info=True)
+
+    def get(self, timeout: float | None = None) -> Message:
+        """The next message; TimeoutError if none arrives within `timeout` seconds."""
+        try:
+            return self._queue.get(timeout=timeout)
+        except queue.Empty:
+            raise TimeoutError(f"no message on {self.key} within {timeout} s") from None
+
+    def drain(self) -> list[Message]:
+        """Every message already received, without waiting."""
+        out = []
+        while True:
+            try:
+                out.append(self._queue.get_nowait())
+            except queue.Empty:
+                return out
+
+    def collect(self, predicate: Predicate, timeout: float) -> list[Message]:
+        """Messages in order up to and including the first that satisfies `predicate`."""
+        deadline = time.monotonic() + timeout
+        seen: list[Message] = []
+        while True:
+            remaining = deadline - time.monotonic()
+            try:
+                msg = self._queue.get(timeout=max(remaining, 0.0))
+            except queue.Empty:
+                tail = ", ".join(json.dumps(m) for m in seen[-3:]) or "nothing"
+                raise TimeoutError(f"no matching message on {self.key} within {timeout} s"
+                                   f" ({len(seen)} others; last: {tail})") from None
+            seen.append(msg)
+            if predicate(msg):
+                return seen
+
+    def wait(self, predicate: Predicate, timeout: float) -> Message:
+        """The first message that satisfies `predicate`; the ones before it are consumed."""
+        return self.collect(predicate, timeout)[-1]
+
+    def __iter__(self) -> Iterator[Message]:
+        while True:
+            yield self._queue.get()
+
+    def close(self) -> None:
+        self._sub.undeclare()
+
+
+class LinkClient:
+    """A session to one robot's daemon: commands, feedback and state, and the daemon's liveliness."""
+
+    def __init__(self, robot: str = DEFAULT_ROBOT, config: zenoh.Config | None = None, *,
+                 subscribe: bool = True) -> None:
+        self.keys = Keys(robot)
+        self._session = zenoh.open(config if config is not None else make_config("client"))
+        self._alive = False
+        self._alive_changed = threading.Condition()
+        self._closed = False
+        self._feedback: Subscription | None = None
+        self._states: Subscription | None = None
+        try:
+            self._liveliness = self._session.liveliness().declare_subscriber(
+                self.keys.alive, self._on_liveliness, history=True)
+            if subscribe:
+                self.feedback()
+                self.states()
+        except BaseException:
+            self._session.close()
+            raise
+
+    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+        with self._alive_changed:
+            self._alive = sample.kind == zenoh.SampleKind.PUT
+            self._alive_changed.notify_all()
+
+    # ---- the daemon's presence -------------------------------------------------------------------
+    @property
+    def daemon_alive(self) -> bool:
+        with self._alive_changed:
+            return self._alive
+
+    def wait_for_daemon(self, timeout: float = 10.0) -> bool:
+        """True once the daemon's liveliness token is seen (it then answers commands); False on timeout."""
+        with self._alive_changed:
+            return self._alive_changed.wait_for(lambda: self._alive, timeout)
+
+    def wait_for_daemon_gone(self, timeout: float = 10.0) -> bool:
+        """True once the token has disappeared (clean exit or a killed process); False on timeout."""
+        with self._alive_changed:
+            return self._alive_changed.wait_for(lambda: not self._alive, timeout)
+
+    # ---- commands ----------------------------------------------------------------------------------
+    def send(self, kind: str, payload: Mapping[str, Any] | bytes | str, timeout: float = 5.0) -> Message:
+        """The daemon's verdict `{"ok", "id", "error"}` for one command; NoReply if nobody answers."""
+        key = self.keys.command(kind)
+        if isinstance(payload, Mapping):
+            body = json.dumps(dict(payload)).encode()
+        elif isinstance(payload, str):
+            body = payload.encode()
+        else:
+            body = bytes(payload)
+        replies = self._session.get(key, payload=body, encoding=_JSON, timeout=timeout,
+                                    congestion_control=zenoh.CongestionControl.BLOCK)
+        for reply in replies:
+            if reply.ok is not None:
+                try:
+                    return json.loads(reply.ok.payload.to_bytes())
+                except ValueError:
+                    raise NoReply(f"the reply on {key} is not JSON: {reply.ok.payload.to_bytes()[:80]!r}") from None
+            raise NoReply(f"{key} answered with an error: {reply.err.payload.to_string()}")
+        state = "alive" if self.daemon_alive else "not seen"
+        raise NoReply(f"no reply on {key} within {timeout} s; the daemon for robot {self.keys.robot!r}"
+                      f" is {state} (is `executive run` running and reachable?)")
+
+    def instruction(self, text: str, instructor: str, timeout: float = 5.0) -> Message:
+        return self.send("instruction", {"text": text, "instructor": instructor}, timeout)
+
+    def correction(self, text: str, instructor: str, timeout: float = 5.0) -> Message:
+        return self.send("correction", {"text": text, "instructor": instructor}, timeout)
+
+    def interrupt(self, action: str, instructor: str | None = None, timeout: float = 5.0) -> Message:
+        return self.send("interrupt", _present(action=action, instructor=instructor), timeout)
+
+    def demonstration(self, action: str, task: str | None = None, instructor: str | None = None, *,
+                      name: str | None = None, args: list[str] | None = None, timeout: float = 5.0) -> Message:
+        return self.send("demonstration", _present(action=action, task=task, instructor=instructor,
+                                                   name=name, args=args), timeout)
+
+    def execute(self, task: str, initial: Mapping[str, str] | None = None, *, instructor: str | None = None,
+                max_steps: int | None = None, timeout: float = 5.0) -> Message:
+        body = {"task": task, "initial": dict(initial) if initial is not None else None}
+        return self.send("execute", {**body, **_present(instructor=instructor, max_steps=max_steps)}, timeout)
+
+    # ---- publications ----------------------------------------------------------------------------
+    def feedback(self) -> Subscription:
+        """The feedback subscription (declared once; declare it before sending what you wait for)."""
+        if self._feedback is None:
+            self._feedback = Subscription(self._session, self.keys.feedback)
+        return self._feedback
+
+    def states(self) -> Subscription:
+        if self._states is None:
+            self._states = Subscription(self._session, self.keys.state)
+        return self._states
+
+    def wait_feedback(self, predicate: Predicate, timeout: float = 10.0) -> Message:
+        return self.feedback().wait(predicate, timeout)
+
+    def wait_state(self, predicate: Predicate, timeout: float = 10.0) -> Message:
+        return self.states().wait(predicate, timeout)
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        for sub in (self._feedback, self._states, self._liveliness):
+            if sub is not None:
+                try:
+                    sub.close() if isinstance(sub, Subscription) else sub.undeclare()
+                except Exception:
+                    log.debug("undeclare failed", exc_info=True)
+        self._session.close()
+
+    def __enter__(self) -> "LinkClient":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _present(**fields: Any) -> dict[str, Any]:
+    return {k: v for k, v in fields.items() if v is not None}

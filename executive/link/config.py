@@ -1,0 +1,94 @@
+"""Zenoh session configuration for the daemon and its clients.
+
+Defaults fit one machine: the daemon listens on loopback TCP, clients connect to it, and multicast
+scouting is off (on these machines it adds seconds of start-up and finds nothing). Anything else —
+routers, TLS, other hosts — goes into a Zenoh JSON5 file given with `--zenoh-config`, which then
+replaces these defaults entirely so that what the file says is what runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+from collections.abc import Sequence
+from typing import Literal
+
+import zenoh
+
+DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+Role = Literal["daemon", "client"]
+
+
+class ConfigError(ValueError):
+    """A configuration a user gave that cannot work; the message names the option."""
+
+
+def _endpoints(value: str | Sequence[str] | None) -> list[str]:
+    if value is None:
+        return []
+    return [value] if isinstance(value, str) else list(value)
+
+
+def make_config(role: Role = "client", *, listen: str | Sequence[str] | None = None,
+                connect: str | Sequence[str] | None = None, zenoh_config: str | os.PathLike | None = None,
+                mode: str = "peer") -> zenoh.Config:
+    """A zenoh.Config for `role`; `zenoh_config` (a file) wins over everything and excludes listen/connect."""
+    if role not in ("daemon", "client"):
+        raise ConfigError(f"role must be 'daemon' or 'client', not {role!r}")
+    if zenoh_config is not None:
+        if listen is not None or connect is not None:
+            raise ConfigError("--zenoh-config replaces every other Zenoh option; put the endpoints in the file"
+                              " instead of also giving --listen/--connect")
+        if not os.path.isfile(zenoh_config):
+            raise ConfigError(f"--zenoh-config {os.fspath(zenoh_config)!r}: no such file")
+        try:
+            return zenoh.Config.from_file(os.fspath(zenoh_config))
+        except Exception as exc:  # zenoh raises its own error type with the JSON5 position
+            raise ConfigError(f"--zenoh-config {os.fspath(zenoh_config)!r}: {exc}") from None
+    if role == "daemon":
+        listen_eps = _endpoints(listen) or [DEFAULT_ENDPOINT]
+        connect_eps = _endpoints(connect)
+    else:
+        listen_eps = _endpoints(listen)  # a client needs no open port
+        connect_eps = _endpoints(connect) or [DEFAULT_ENDPOINT]
+    cfg = zenoh.Config()
+    _insert(cfg, "mode", mode, "--mode")
+    _insert(cfg, "listen/endpoints", listen_eps, "--listen")
+    _insert(cfg, "connect/endpoints", connect_eps, "--connect")
+    _insert(cfg, "scouting/multicast/enabled", False, "scouting")
+    _insert(cfg, "scouting/delay", 0, "scouting")
+    if role == "client":
+        # a client started before its daemon retries quickly, so waiting on liveliness is not slowed
+        # by Zenoh's default 1-4 s reconnection period
+        _insert(cfg, "connect/retry", {"period_init_ms": 50, "period_max_ms": 500,
+                                       "period_increase_factor": 2}, "connect retry")
+    return cfg
+
+
+def _insert(cfg: zenoh.Config, key: str, value: object, option: str) -> None:
+    try:
+        cfg.insert_json5(key, json.dumps(value))
+    except Exception as exc:
+        found = re.search(r'msg: "(.*?)"', str(exc))
+        reason = found.group(1) if found else str(exc).split(" at /")[0]
+        raise ConfigError(f"{option} {value!r}: {reason}") from None
+
+
+def add_arguments(parser: argparse.ArgumentParser, role: Role) -> None:
+    """The Zenoh options every command line of this role takes."""
+    group = parser.add_argument_group("zenoh")
+    if role == "daemon":
+        group.add_argument("--listen", action="append", metavar="EP",
+                           help=f"endpoint to listen on (repeatable; default {DEFAULT_ENDPOINT})")
+    group.add_argument("--connect", action="append", metavar="EP",
+                       help="endpoint to connect to (repeatable)"
+                       + ("" if role == "daemon" else f"; default {DEFAULT_ENDPOINT}"))
+    group.add_argument("--zenoh-config", metavar="FILE",
+                       help="Zenoh JSON5 config file; replaces every other Zenoh option")
+
+
+def config_from_args(args: argparse.Namespace, role: Role) -> zenoh.Config:
+    return make_config(role, listen=getattr(args, "listen", None), connect=getattr(args, "connect", None),
+                       zenoh_config=getattr(args, "zenoh_config", None))

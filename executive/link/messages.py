@@ -1,0 +1,245 @@
+"""The JSON messages of the Zenoh interface, and the one place requests are validated.
+
+A remote instructor only ever sees our error text, so every rejection says which field, why, and
+what would be valid; `parse_request` turns every way a payload can be wrong (too big, not UTF-8,
+not JSON, not an object, missing/unknown/mistyped fields) into one `RequestError` with such a text.
+Requests forbid unknown fields so that a typo (`"instuctor"`) is refused rather than ignored.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from executive.link.keys import COMMANDS
+
+#: the largest request payload accepted; anything bigger is refused before it is decoded
+MAX_PAYLOAD = 64 * 1024
+MAX_PAYLOAD_TEXT = "64 KiB"
+
+Value = Union[str, bool, int]
+FeedbackKind = Literal["ack", "progress", "success", "error", "help", "done", "suggestions"]
+Mode = Literal["teach", "autonomous", "paused", "idle"]
+
+FEEDBACK_KINDS: tuple[str, ...] = ("ack", "progress", "success", "error", "help", "done", "suggestions")
+MODES: tuple[str, ...] = ("teach", "autonomous", "paused", "idle")
+
+
+class RequestError(ValueError):
+    """A request the daemon refuses; `str(err)` is the text sent back in the verdict."""
+
+
+class _Request(BaseModel):
+    # subclasses add json_schema_extra={"example": ...}: shown in errors as a payload that would work
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+def _non_blank(value: str | None) -> str | None:
+    if value is not None and not value.strip():
+        raise ValueError("must not be empty or blank")
+    return value
+
+
+class InstructionRequest(_Request):
+    """One instruction of a demonstration (or a command to an idle robot)."""
+
+    model_config = ConfigDict(json_schema_extra={"example": {"text": "pick up red disk", "instructor": "p01"}})
+    text: str
+    instructor: str
+
+    @field_validator("text", "instructor")
+    @classmethod
+    def _filled(cls, v: str) -> str:
+        return _non_blank(v)
+
+
+class CorrectionRequest(_Request):
+    """An answer to a help request, or a replacement for the step just taken (Algorithm 4.1)."""
+
+    model_config = ConfigDict(json_schema_extra={"example": {"text": "move to right peg", "instructor": "p01"}})
+    text: str
+    instructor: str
+
+    @field_validator("text", "instructor")
+    @classmethod
+    def _filled(cls, v: str) -> str:
+        return _non_blank(v)
+
+
+class InterruptRequest(_Request):
+    model_config = ConfigDict(json_schema_extra={"example": {"action": "pause"}})
+    action: Literal["pause", "resume", "stop"]
+    instructor: str | None = None  # additive: who interrupted, for the execution record
+
+
+class DemonstrationRequest(_Request):
+    """Demonstration control: the seed's start / undo / finished buttons, abort, and select.
+
+    `select` picks a named option (e.g. one of the `suggestions` the daemon published) with
+    arguments, so it needs `name`; the other actions take no name or args.
+    """
+
+    model_config = ConfigDict(
+        json_schema_extra={"example": {"action": "start", "task": "hanoi", "instructor": "p01"}})
+    action: Literal["start", "undo", "finish", "abort", "select"]
+    task: str | None = None
+    instructor: str | None = None
+    name: str | None = None
+    args: list[str] | None = None
+
+    @field_validator("task", "instructor", "name")
+    @classmethod
+    def _filled(cls, v: str | None) -> str | None:
+        return _non_blank(v)
+
+    @model_validator(mode="after")
+    def _select_fields(self) -> "DemonstrationRequest":
+        if self.action == "select" and self.name is None:
+            raise ValueError("field 'name' is required when action is 'select'")
+        if self.action != "select" and (self.name is not None or self.args is not None):
+            raise ValueError(f"fields 'name' and 'args' are only valid with action 'select', not {self.action!r}")
+        return self
+
+
+class ExecuteRequest(_Request):
+    """Start an autonomous run; `initial` maps movable objects to fixtures as `execute --initial` does."""
+
+    model_config = ConfigDict(json_schema_extra={"example": {"task": "hanoi", "initial": None}})
+    task: str
+    initial: dict[str, str] | None = None
+    instructor: str | None = None
+    max_steps: int | None = Field(default=None, ge=1)
+
+    @field_validator("task", "instructor")
+    @classmethod
+    def _filled(cls, v: str | None) -> str | None:
+        return _non_blank(v)
+
+
+REQUEST_MODELS: dict[str, type[_Request]] = {
+    "instruction": InstructionRequest,
+    "correction": CorrectionRequest,
+    "interrupt": InterruptRequest,
+    "demonstration": DemonstrationRequest,
+    "execute": ExecuteRequest,
+}
+assert tuple(REQUEST_MODELS) == COMMANDS
+
+Request = Union[InstructionRequest, CorrectionRequest, InterruptRequest, DemonstrationRequest, ExecuteRequest]
+
+
+class Verdict(BaseModel):
+    """The single, immediate reply to a command: accepted with an id, or refused with the reason."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    ok: bool
+    id: str | None = None
+    error: str | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "Verdict":
+        if self.ok and (self.id is None or self.error is not None):
+            raise ValueError("an accepted verdict has an id and no error")
+        if not self.ok and (not self.error or self.id is not None):
+            raise ValueError("a refused verdict has an error text and no id")
+        return self
+
+    @classmethod
+    def accept(cls, id: str) -> "Verdict":
+        return cls(ok=True, id=id, error=None)
+
+    @classmethod
+    def reject(cls, error: str) -> "Verdict":
+        return cls(ok=False, id=None, error=error)
+
+    def to_bytes(self) -> bytes:
+        return self.model_dump_json().encode()
+
+
+class Feedback(BaseModel):
+    """The seed's cues (ack, progress, success, error, help, done, suggestions), totally ordered by seq."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    seq: int = Field(ge=1)
+    kind: FeedbackKind
+    ref: str | None = None
+    text: str = ""
+    data: dict[str, Any] = Field(default_factory=dict)
+
+
+class StatePublication(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    state: dict[str, Value] = Field(default_factory=dict)
+    mode: Mode
+    running: str | None = None
+
+
+def _fields_text(model: type[BaseModel]) -> str:
+    parts = []
+    for name, info in model.model_fields.items():
+        parts.append(f"{name} (required)" if info.is_required() else name)
+    return ", ".join(parts)
+
+
+def _describe(err: dict[str, Any], model: type[BaseModel]) -> str:
+    loc = ".".join(str(p) for p in err.get("loc", ()))
+    kind = err.get("type", "")
+    if kind == "missing":
+        return f"field {loc!r} is missing (required)"
+    if kind == "extra_forbidden":
+        return f"unknown field {loc!r}"
+    msg = str(err.get("msg", "invalid"))
+    msg = msg.removeprefix("Value error, ")
+    if msg.startswith("Input should"):
+        msg = "should" + msg[len("Input should"):]
+    got = err.get("input")
+    got_text = repr(got) if len(repr(got)) <= 60 else repr(got)[:57] + "..."
+    if not loc:  # a whole-model rule (e.g. select needs a name)
+        return msg
+    return f"field {loc!r} {msg}, got {type(got).__name__} {got_text}"
+
+
+def parse_request(kind: str, payload: bytes | bytearray | memoryview | str) -> Request:
+    """Validate a command payload; every failure is a RequestError whose text a user can act on."""
+    model = REQUEST_MODELS.get(kind)
+    if model is None:
+        raise RequestError(f"unknown command kind {kind!r}; valid kinds: {', '.join(COMMANDS)}")
+    example = json.dumps(model.model_config["json_schema_extra"]["example"])
+    raw = payload.encode() if isinstance(payload, str) else bytes(payload)
+    if len(raw) > MAX_PAYLOAD:
+        raise RequestError(
+            f"{kind} request of {len(raw)} bytes is over the {MAX_PAYLOAD_TEXT} limit ({MAX_PAYLOAD} bytes)")
+    if not raw.strip():
+        raise RequestError(f"empty {kind} request; send a JSON object such as {example}")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise RequestError(f"{kind} request is not UTF-8 text (byte {exc.start}); payloads are UTF-8 JSON") from None
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise RequestError(
+            f"malformed JSON in {kind} request at line {exc.lineno} column {exc.colno}: {exc.msg};"
+            f" send a JSON object such as {example}") from None
+    if not isinstance(obj, dict):
+        raise RequestError(
+            f"{kind} request must be a JSON object, got a JSON {_json_type(obj)}; send e.g. {example}")
+    try:
+        return model.model_validate(obj)
+    except ValidationError as exc:
+        problems = "; ".join(_describe(e, model) for e in exc.errors())
+        raise RequestError(f"invalid {kind} request: {problems}; valid fields: {_fields_text(model)}") from None
+
+
+def _json_type(obj: Any) -> str:
+    if isinstance(obj, list):
+        return "array"
+    if isinstance(obj, str):
+        return "string"
+    if isinstance(obj, bool):
+        return "boolean"
+    if obj is None:
+        return "null"
+    return "number"

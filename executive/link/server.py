@@ -1,0 +1,138 @@
+"""The daemon's side of the link: queryables that answer at once, ordered feedback, state, liveliness.
+
+The handler runs in Zenoh's callback thread, so it must only validate and enqueue; the tree does the
+work and reports through `publish_feedback`. Whatever happens inside a callback, the query gets
+exactly one verdict — a caller must never wait for its timeout because the daemon tripped.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import threading
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import zenoh
+
+from executive.link.keys import COMMANDS, Keys
+from executive.link.messages import Feedback, Request, RequestError, StatePublication, Verdict, parse_request
+
+log = logging.getLogger("executive.link")
+
+Handler = Callable[[str, Request], Verdict]
+_JSON = zenoh.Encoding.APPLICATION_JSON
+
+
+class LinkError(RuntimeError):
+    """The link could not be set up (e.g. the listen port is taken); the message says which."""
+
+
+class LinkServer:
+    """Serves one robot's Zenoh interface until `close()`; the liveliness token means "ready"."""
+
+    def __init__(self, robot: str, config: zenoh.Config, handler: Handler) -> None:
+        self.keys = Keys(robot)
+        self._handler = handler
+        self._feedback_lock = threading.Lock()
+        self._state_lock = threading.Lock()
+        self._count_lock = threading.Lock()
+        self._seq = itertools.count(1)
+        self._closed = False
+        #: counts per outcome, for the daemon's status and tests: accepted / refused / invalid / failed
+        self.counts = {"accepted": 0, "refused": 0, "invalid": 0, "failed": 0}
+        try:
+            self._session = zenoh.open(config)
+        except Exception as exc:
+            raise LinkError(f"cannot open the Zenoh session (is the listen endpoint in use?): {exc}") from None
+        try:
+            self._feedback = self._session.declare_publisher(
+                self.keys.feedback, encoding=_JSON, congestion_control=zenoh.CongestionControl.BLOCK,
+                reliability=zenoh.Reliability.RELIABLE)
+            self._state = self._session.declare_publisher(
+                self.keys.state, encoding=_JSON, congestion_control=zenoh.CongestionControl.BLOCK,
+                reliability=zenoh.Reliability.RELIABLE)
+            self._queryables = [
+                self._session.declare_queryable(self.keys.command(kind), self._callback(kind), complete=True)
+                for kind in COMMANDS]
+            # last, so that a client that sees the token can already be answered
+            self._token = self._session.liveliness().declare_token(self.keys.alive)
+        except BaseException:
+            self._session.close()
+            raise
+
+    def _callback(self, kind: str) -> Callable[[zenoh.Query], None]:
+        def on_query(query: zenoh.Query) -> None:
+            try:
+                with query:
+                    verdict = self._verdict(kind, query)
+                    query.reply(query.key_expr, verdict.to_bytes(), encoding=_JSON,
+                                congestion_control=zenoh.CongestionControl.BLOCK)
+            except Exception:  # an exception escaping here would be lost inside Zenoh's thread
+                log.exception("replying to a %s query failed", kind)
+        return on_query
+
+    def _verdict(self, kind: str, query: zenoh.Query) -> Verdict:
+        payload = query.payload.to_bytes() if query.payload is not None else b""
+        try:
+            request = parse_request(kind, payload)
+        except RequestError as exc:
+            self._count("invalid")
+            return Verdict.reject(str(exc))
+        try:
+            verdict = self._handler(kind, request)
+            if not isinstance(verdict, Verdict):
+                raise TypeError(f"handler returned {type(verdict).__name__}, not a Verdict")
+        except Exception as exc:
+            log.exception("the %s handler failed on %r", kind, request)
+            self._count("failed")
+            return Verdict.reject(f"internal error while handling the {kind}: {type(exc).__name__}: {exc}")
+        self._count("accepted" if verdict.ok else "refused")
+        return verdict
+
+    def _count(self, outcome: str) -> None:
+        with self._count_lock:
+            self.counts[outcome] += 1
+
+    def publish_feedback(self, kind: str, ref: str | None = None, text: str = "",
+                         data: Mapping[str, Any] | None = None) -> Feedback:
+        """Publish one cue; seq order equals publication order, from any thread."""
+        with self._feedback_lock:  # held across put so that no later seq can overtake an earlier one
+            self._check_open()
+            fb = Feedback(seq=next(self._seq), kind=kind, ref=ref, text=text, data=dict(data or {}))
+            self._feedback.put(fb.model_dump_json().encode())
+        return fb
+
+    def publish_state(self, state: Mapping[str, Any], mode: str, running: str | None = None) -> StatePublication:
+        pub = StatePublication(state=dict(state), mode=mode, running=running)
+        with self._state_lock:
+            self._check_open()
+            self._state.put(pub.model_dump_json().encode())
+        return pub
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise LinkError("the link server is closed")
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def close(self) -> None:
+        """Withdraw the token first (clients learn at once), then everything else; idempotent."""
+        with self._feedback_lock, self._state_lock:
+            if self._closed:
+                return
+            self._closed = True
+        for entity in (self._token, *self._queryables, self._feedback, self._state):
+            try:
+                entity.undeclare()
+            except Exception:
+                log.debug("undeclare failed", exc_info=True)
+        self._session.close()
+
+    def __enter__(self) -> "LinkServer":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
