@@ -10,10 +10,11 @@ from executive.link.messages import (
     MAX_PAYLOAD, CorrectionRequest, DemonstrationRequest, ExecuteRequest, Feedback, InstructionRequest,
     InterruptRequest, RequestError, StatePublication, Verdict, parse_request)
 from executive.link.server import LinkError, LinkServer
+from executive.link.shutdown import ShutdownSignals
 
 __all__ = [
     "COMMANDS", "DEFAULT_ENDPOINT", "DEFAULT_ROBOT", "MAX_PAYLOAD", "ConfigError", "CorrectionRequest",
     "DemonstrationRequest", "ExecuteRequest", "Feedback", "InstructionRequest", "InterruptRequest", "Keys",
-    "LinkClient", "LinkError", "LinkServer", "NoReply", "RequestError", "StatePublication", "Subscription",
+    "LinkClient", "LinkError", "LinkServer", "NoReply", "RequestError", "ShutdownSignals", "StatePublication", "Subscription",
     "Verdict", "add_arguments", "config_from_args", "keys", "make_config", "parse_request",
 ]

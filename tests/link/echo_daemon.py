@@ -3,7 +3,8 @@
 It accepts instructions that start with "pick up" and plays the seed's cues for them (ack, two
 progress, success) from a worker thread, as the real daemon's tree would; everything else is refused
 with a reason and an `error` cue. The instruction "crash" makes the handler raise, to show that a
-failing handler still yields one verdict. SIGTERM/SIGINT close the server and exit 0.
+failing handler still yields one verdict. SIGTERM/SIGINT close the server and exit 0 (taken with
+ShutdownSignals: a Python signal handler can miss them once Zenoh's threads run).
 """
 
 from __future__ import annotations
@@ -11,14 +12,13 @@ from __future__ import annotations
 import argparse
 import itertools
 import queue
-import signal
 import sys
 import threading
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from executive.link import LinkServer, Verdict, make_config  # noqa: E402
+from executive.link import LinkServer, ShutdownSignals, Verdict, make_config  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,9 +27,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robot", default="pr2")
     args = ap.parse_args(argv)
 
-    stop = threading.Event()
-    signal.signal(signal.SIGTERM, lambda *_: stop.set())
-    signal.signal(signal.SIGINT, lambda *_: stop.set())
+    signals = ShutdownSignals()  # before zenoh.open starts threads, or SIGTERM can get lost
     work: queue.Queue = queue.Queue()
     ids = itertools.count(1)
 
@@ -64,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     thread = threading.Thread(target=worker, daemon=True)
     thread.start()
     print("ready", flush=True)
-    stop.wait()
+    signals.wait()
     work.put(None)
     thread.join(timeout=5)
     server.close()
