@@ -14,9 +14,9 @@ import py_trees
 from py_trees.common import Access, Status
 
 from executive.bt.leaves import NAMESPACE
-from executive.language import Lexicon, parse
+from executive.language import Lexicon, parse, parse_option
 from executive.decision.policy import Choice, Frame
-from executive.vocabulary import Instruction
+from executive.vocabulary import Instruction, SubtaskCall
 
 MAX_NESTING = 16
 
@@ -56,7 +56,11 @@ class Decide(py_trees.behaviour.Behaviour):
         if self.answer is not None:
             text, chosen_by = self.answer
             self.answer, self.help = None, None
-            return self._write(parse(text, self.lexicon), chosen_by, None)
+            option = parse_option(text, self.lexicon)
+            if not isinstance(option, SubtaskCall):
+                return self._write(option, chosen_by, None)
+            # a subtask call as the answer: its own diagram decides from here
+            self.stack.append(self.policy.frame_for_call(option.text, self.stack))
         if self.help is not None:
             self.feedback_message = f"waiting for help ({self.help.kind})"
             return Status.RUNNING

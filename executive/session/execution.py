@@ -19,7 +19,7 @@ from executive.bt.tree import Runner, new_namespace
 from executive.decision.policy import Choice, Frame
 from executive.hw.perception import perceive, true_placement
 from executive.hw.world import Snapshot, World
-from executive.language import LanguageError, parse
+from executive.language import LanguageError, parse_option
 from executive.memory import Library
 from executive.vocabulary import Step
 
@@ -160,10 +160,14 @@ class ExecutionSession:
         if self.finished and self.result.outcome != "needs_help":
             return f"no autonomous run in progress (the last one ended {self.result.outcome})"
         try:
-            instruction = parse(text, self.world.scenario.lexicon())
+            text = parse_option(text, self.world.scenario.lexicon()).text
         except LanguageError as exc:
             return str(exc)
-        text = instruction.text
+        if "(" in text:
+            try:
+                self.policy.frame_for_call(text, list(self.decide.stack))
+            except (KeyError, ValueError) as exc:
+                return str(exc).strip("'\"")
         if self.waiting:
             state, stack = self._help_state or {}, self._help_stack or list(self.decide.stack)
             changed = self.policy.correct(state, stack, text, None)

@@ -63,6 +63,7 @@ class TeachingSession:
         self._undo: list[_Done] = []
         self._t0: float | None = None
         self._sim0 = world.sim_time
+        self._current: tuple | None = None  # (instruction, state before, wall start, sim start, snapshot)
         self.finished = False
 
     # -- lifecycle ------------------------------------------------------------------------------
@@ -80,7 +81,26 @@ class TeachingSession:
         self.steps.append(step)
 
     def command(self, text: str) -> CommandResult:
-        """One instruction as the instructor typed it (or `undo`)."""
+        """One instruction as the instructor typed it (or `undo`), run to its end."""
+        result = self.begin(text)
+        while result.status == "running":
+            result = self.poll() or result
+        return result
+
+    @property
+    def busy(self) -> bool:
+        return self._current is not None
+
+    def begin(self, text: str) -> CommandResult:
+        """Start one instruction: refusals come back at once (status `refused`), else `running`.
+
+        The first tick runs in here, so the leaf's preconditions and motion planning have been
+        checked before the caller answers the instructor (the seed's error cue is immediate).
+        """
+        if self._current is not None:
+            self.measures.instructions += 1
+            return self._refuse(text, f"the robot is busy with '{self._current[0].text}'; wait until it has"
+                                      " finished (its success or error feedback)", perceive(self.world), time.time())
         if self._t0 is None:
             self._t0 = time.time()
         if text.strip().lower() == "undo":
@@ -96,10 +116,33 @@ class TeachingSession:
             # the instructor pressing Finished; `finish()` records the terminal decision
             self.measures.instructions -= 1
             return CommandResult(text, "success", None, None, instruction)
-        snap = self.world.snapshot()
-        outcome = self.runner.execute(instruction)
-        if outcome.status == "refused":
-            return self._refuse(instruction.text, outcome.reason or "refused", before, started)
+        reason = self.runner.unsupported(instruction)
+        if reason:
+            return self._refuse(instruction.text, reason, before, started)
+        self._current = (instruction, before, started, sim0, self.world.snapshot())
+        self.runner.submit(instruction)
+        self.runner.tick()
+        return self._ended() or CommandResult(instruction.text, "running", None, None, instruction)
+
+    def poll(self) -> CommandResult | None:
+        """Advance the running instruction by one tick; its result once it has ended."""
+        if self._current is None:
+            return None
+        self.runner.tick()
+        return self._ended()
+
+    def progress(self) -> str | None:
+        leaf = self.runner.step_node
+        return leaf.tip().feedback_message if leaf.tip() is not None else None
+
+    def _ended(self) -> CommandResult | None:
+        if self._current is None or not self.runner.step_done():
+            return None
+        instruction, before, started, sim0, snap = self._current
+        self._current = None
+        outcome = self.runner.outcome()
+        if outcome is None or outcome.status == "refused":
+            return self._refuse(instruction.text, outcome.reason if outcome else "refused", before, started)
         self.measures.valid += 1
         self.measures.retries += outcome.retries
         step = Step(index=len(self.steps), instruction=instruction.text, chosen_by="instructor",
@@ -111,6 +154,33 @@ class TeachingSession:
         self._undo.append(_Done(snap, step))
         return CommandResult(instruction.text, outcome.status, outcome.reason, step, instruction)
 
+    def pause(self) -> None:
+        """Halt the running instruction (its leaf's terminate runs) and hold."""
+        self.runner.pause()
+        self.runner.tick()
+
+    def resume(self) -> None:
+        """Re-run the halted instruction from the snapshot taken before it."""
+        self.runner.resume()
+        if self._current is not None:
+            instruction, *_rest, snap = self._current
+            self.world.restore(snap)
+            self.runner.submit(instruction)
+            self.runner.tick()
+
+    def cancel(self) -> str | None:
+        """Stop the running instruction and put the world back as it was before it (nothing recorded)."""
+        if self._current is None:
+            return None
+        instruction, *_rest, snap = self._current
+        if not self.runner.paused:
+            self.runner.pause()
+            self.runner.tick()
+        self.world.restore(snap)
+        self.runner.resume()
+        self._current = None
+        return instruction.text
+
     def _refuse(self, text: str, reason: str, before, started: float) -> CommandResult:
         self.measures.bad += 1
         step = Step(index=len(self.steps), instruction=text, chosen_by="instructor", instructor=self.instructor,
@@ -121,6 +191,9 @@ class TeachingSession:
 
     def undo(self) -> CommandResult:
         """Withdraw the newest executed step: the world and the record go back to before it."""
+        if self._current is not None:
+            return CommandResult("undo", "refused", f"the robot is busy with '{self._current[0].text}'; undo"
+                                                    " after it has finished")
         if not self._undo:
             return CommandResult("undo", "refused", "nothing to undo: no instruction has been executed yet")
         done = self._undo.pop()

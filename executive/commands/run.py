@@ -1,0 +1,57 @@
+"""`executive run SCENARIO`: the daemon, serving the Zenoh interface until SIGINT/SIGTERM."""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+from executive.commands.common import add_world_options, noise_from, open_library, scenario_arg
+from executive.errors import InputError
+from executive.link import ConfigError, LinkError, add_arguments, config_from_args
+from executive.link.keys import DEFAULT_ROBOT
+from executive.scenario import ScenarioError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("run", help="the daemon: load the scenario and serve the Zenoh interface")
+    p.add_argument("scenario")
+    p.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot name in the key prefix l3d/<robot> (default {DEFAULT_ROBOT})")
+    p.add_argument("--speed", type=float, default=3.0,
+                   help="real-time factor for motion, so people can watch and interrupt (default 3; 0 = as fast as possible)")
+    p.add_argument("--quiet", action="store_true", help="no log lines on stderr")
+    add_arguments(p, "daemon")
+    add_world_options(p)
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from executive.session.daemon import Daemon
+
+    if args.speed < 0:
+        raise InputError("--speed must be >= 0 (0 = as fast as possible)")
+    logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, stream=sys.stderr,
+                        format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    scenario = scenario_arg(args.scenario)
+    try:
+        config = config_from_args(args, "daemon")
+    except ConfigError as exc:
+        raise InputError(str(exc)) from exc
+    library = open_library(args)
+    try:
+        daemon = Daemon(scenario, library, robot=args.robot, zenoh_config=config, speed=args.speed,
+                        seed=args.seed, goal=args.goal, noise=noise_from(args), gui=args.gui)
+    except (LinkError, ScenarioError) as exc:
+        library.close()
+        raise InputError(str(exc)) from exc
+    daemon.install_signal_handlers()
+    where = ", ".join(args.listen or ["tcp/127.0.0.1:7447"]) if not args.zenoh_config else args.zenoh_config
+    if not args.quiet:
+        print(f"executive: serving {scenario.name} as l3d/{args.robot} on {where}; library {library.path}",
+              file=sys.stderr, flush=True)
+    try:
+        daemon.serve()
+    finally:
+        daemon.close()
+    if not args.quiet:
+        print("executive: stopped cleanly", file=sys.stderr, flush=True)
+    return 0

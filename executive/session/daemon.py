@@ -1,0 +1,381 @@
+"""The daemon: one process that owns the world, the tree, the diagrams and the library.
+
+Threads: Zenoh's callback threads only hand a command to the main thread and wait for its verdict
+(`_Slot`); the main thread validates it against the live world, answers, and ticks the tree at a
+steady pace. Keeping every PyBullet and SQLite call on the main thread removes all locking from
+the world, and the verdict still comes back in well under a millisecond when the robot is idle,
+because the main loop sleeps on the command queue rather than on a timer.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import queue
+import signal
+import threading
+import time
+from dataclasses import dataclass, field
+
+from executive.hw.perception import perceive
+from executive.hw.world import World
+from executive.link import LinkServer, Verdict
+from executive.memory import Library
+from executive.scenario import Scenario, ScenarioError
+from executive.session.execution import ExecutionSession
+from executive.session.learning import NothingToLearn, load_policy, saver
+from executive.session.teaching import TeachingSession
+
+log = logging.getLogger("executive.daemon")
+
+#: how long a Zenoh callback waits for the main thread's verdict before giving up
+VERDICT_TIMEOUT = 20.0
+PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
+STATE_PERIOD = 0.1  # s between state publications while something moves
+
+
+@dataclass
+class _Slot:
+    kind: str
+    request: object
+    done: threading.Event = field(default_factory=threading.Event)
+    verdict: Verdict | None = None
+    received: float = field(default_factory=time.perf_counter)
+
+
+class Daemon:
+    def __init__(self, scenario: Scenario, library: Library, *, robot: str, zenoh_config, speed: float = 3.0,
+                 seed: int = 0, goal: str | None = None, noise=None, gui: bool = False) -> None:
+        self.scenario = scenario
+        self.library = library
+        self.robot_name = robot
+        self.speed = speed
+        self.seed = seed
+        self.goal = goal
+        self.noise = noise
+        self.gui = gui
+        self.commands: queue.Queue[_Slot] = queue.Queue()
+        self._ids = itertools.count(1)
+        self._stop = threading.Event()
+        self.world = self._new_world(None)
+        self.teach: TeachingSession | None = None  # a demonstration in progress
+        self.free: TeachingSession | None = None  # instructions outside a demonstration (not recorded)
+        self.run: ExecutionSession | None = None
+        self.run_ref: str | None = None
+        self.current_ref: str | None = None  # id of the instruction now running
+        self.paused = False
+        self._last_progress = 0.0
+        self._last_state = 0.0
+        self._last_running: str | None = None
+        self._pace_wall = time.perf_counter()
+        self._pace_sim = self.world.sim_time
+        self.link = LinkServer(robot, zenoh_config, self._handle)  # last: the token says "ready"
+        self.publish_state()
+
+    # -- the Zenoh side (callback threads) ---------------------------------------------------------
+    def _handle(self, kind: str, request) -> Verdict:
+        slot = _Slot(kind, request)
+        self.commands.put(slot)
+        if not slot.done.wait(VERDICT_TIMEOUT):
+            return Verdict.reject(f"the daemon did not answer the {kind} within {VERDICT_TIMEOUT:.0f} s")
+        return slot.verdict  # type: ignore[return-value]
+
+    # -- helpers ----------------------------------------------------------------------------------
+    def _new_world(self, initial: dict | None) -> World:
+        return World(self.scenario, initial=initial, seed=self.seed, noise=self.noise, goal=self.goal, gui=self.gui)
+
+    def _replace_world(self, initial: dict | None) -> None:
+        world = self._new_world(initial)  # validate first: a bad initial leaves the old world in place
+        self.world.close()
+        self.world = world
+        self.free = None
+        self._pace_sim = world.sim_time
+        self._pace_wall = time.perf_counter()
+
+    def _id(self, prefix: str) -> str:
+        return f"{prefix}-{next(self._ids)}"
+
+    @property
+    def mode(self) -> str:
+        if self.paused:
+            return "paused"
+        if self.run is not None and not self.run.finished:
+            return "autonomous"
+        if self.teach is not None:
+            return "teach"
+        return "idle"
+
+    def running_text(self) -> str | None:
+        if self.run is not None and not self.run.finished and self.run.runner.busy():
+            return self.run.decide.bb.instruction.text
+        session = self.teach or self.free
+        if session is not None and session.busy:
+            return session._current[0].text  # type: ignore[index]
+        return None
+
+    def publish_state(self) -> None:
+        self.link.publish_state(perceive(self.world).to_dict(), self.mode, self.running_text())
+        self._last_state = time.perf_counter()
+
+    def feedback(self, kind: str, ref: str | None, text: str, data: dict | None = None) -> None:
+        self.link.publish_feedback(kind, ref, text, data or {})
+
+    # -- command handling (main thread) -------------------------------------------------------------
+    def process(self, slot: _Slot) -> None:
+        try:
+            verdict = getattr(self, f"_on_{slot.kind}")(slot.request)
+        except Exception as exc:  # keep serving whatever one command did
+            log.exception("handling %s failed", slot.kind)
+            verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
+        slot.verdict = verdict
+        slot.done.set()
+        self.publish_state()
+
+    def _session(self, instructor: str | None) -> TeachingSession:
+        if self.teach is not None:
+            return self.teach
+        if self.free is None:
+            self.free = TeachingSession(self.world, None, task=self.scenario.name, instructor=instructor,
+                                        scenario=self.scenario.name)
+            self.free.start()
+        return self.free
+
+    def _on_instruction(self, req) -> Verdict:
+        if self.run is not None and not self.run.finished:
+            return Verdict.reject("the robot is running a task autonomously; send a correction "
+                                  "(l3d/<robot>/correction) or an interrupt instead")
+        if self.paused:
+            return Verdict.reject("the robot is paused; send interrupt resume (or stop) first")
+        session = self._session(req.instructor)
+        result = session.begin(req.text)
+        if result.status == "refused":
+            self.feedback("error", None, f"refused: {req.text}: {result.reason}",
+                          {"instruction": req.text, "reason": result.reason, "bad": True})
+            return Verdict.reject(result.reason or "refused")
+        ref = self._id("cmd")
+        self.feedback("ack", ref, f"ack: {result.text}", {"instruction": result.text})
+        if result.status == "running":
+            self.current_ref = ref
+            self._last_progress = time.perf_counter()
+            self.feedback("progress", ref, session.progress() or f"running: {result.text}",
+                          {"instruction": result.text})
+        else:
+            self._report(ref, result)
+        return Verdict.accept(ref)
+
+    def _report(self, ref: str | None, result) -> None:
+        kind = "success" if result.status in ("success", "undone") else "error"
+        data = {"instruction": result.text, "result": result.status, "reason": result.reason}
+        if result.step is not None:
+            data["step"] = result.step.index
+        self.feedback(kind, ref, f"{result.text}: {result.status}" + (f" ({result.reason})" if result.reason else ""),
+                      data)
+
+    def _on_demonstration(self, req) -> Verdict:
+        action = req.action
+        if action == "start":
+            if self.teach is not None:
+                return Verdict.reject(f"a demonstration of {self.teach.task} by {self.teach.instructor} is in progress;"
+                                      " finish or abort it first")
+            if self.run is not None and not self.run.finished:
+                return Verdict.reject("the robot is running a task autonomously; stop it first")
+            try:
+                self._replace_world(getattr(req, "initial", None))
+            except ScenarioError as exc:
+                return Verdict.reject(str(exc))
+            task = req.task or self.scenario.name
+            self.teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
+                                         scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
+            rid = self.teach.start()
+            self.feedback("ack", rid, f"demonstration of {task} started", {"record": rid, "task": task})
+            return Verdict.accept(rid)  # type: ignore[arg-type]
+        if self.teach is None:
+            return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"
+                                  f" (got {action!r})")
+        if self.teach.busy and action in ("finish", "undo"):
+            return Verdict.reject(f"the robot is busy with '{self.teach._current[0].text}'; {action} after it has finished")
+        rid = self.teach.record_id
+        if action == "undo":
+            result = self.teach.undo()
+            if result.status == "refused":
+                self.feedback("error", None, f"undo refused: {result.reason}", {"reason": result.reason})
+                return Verdict.reject(result.reason or "nothing to undo")
+            ref = self._id("cmd")
+            self.feedback("ack", ref, "ack: undo")
+            self.feedback("success", ref, f"undone: {result.step.instruction}", {"undone": result.step.instruction})
+            return Verdict.accept(ref)
+        if action == "finish":
+            summary = self.teach.finish()
+            self.feedback("success", rid, f"demonstration {rid} finished", {"record": rid, **summary})
+            self.teach = None
+            return Verdict.accept(rid)  # type: ignore[arg-type]
+        if action == "abort":
+            self.teach.cancel()
+            self.teach.abort()
+            self.feedback("success", rid, f"demonstration {rid} aborted (kept, marked incomplete)", {"record": rid})
+            self.teach = None
+            return Verdict.accept(rid)  # type: ignore[arg-type]
+        return Verdict.reject(f"demonstration action {action!r} is not available yet; valid: start, undo, finish, abort")
+
+    def _on_execute(self, req) -> Verdict:
+        if self.teach is not None:
+            return Verdict.reject("a demonstration is in progress; finish or abort it before an autonomous run")
+        if self.run is not None and not self.run.finished:
+            return Verdict.reject("an autonomous run is in progress; stop it first")
+        task = req.task or self.scenario.name
+        try:
+            policy = load_policy(self.library, task)
+        except NothingToLearn as exc:
+            return Verdict.reject(str(exc))
+        try:
+            self._replace_world(req.initial)
+        except ScenarioError as exc:
+            return Verdict.reject(str(exc))
+        ref = self._id("run")
+        self.run_ref = ref
+        self.paused = False
+        self.run = ExecutionSession(self.world, policy, self.library, task=task, scenario=self.scenario.name,
+                                    instructor=req.instructor, max_steps=req.max_steps or 200, wait_for_help=True,
+                                    notify=lambda kind, text, data: self.feedback(kind, ref, text, data),
+                                    on_diagram_update=saver(self.library), slices_per_tick=1,
+                                    meta={"source": "zenoh", "initial": req.initial, "seed": self.seed})
+        self.run.start()
+        self.feedback("ack", ref, f"autonomous run of {task} started", {"record": self.run.record_id, "task": task})
+        return Verdict.accept(ref)
+
+    def _on_correction(self, req) -> Verdict:
+        if self.run is None or self.run.finished:
+            return Verdict.reject("no autonomous run in progress: corrections answer help requests or replace the"
+                                  " step just taken during `execute`; to teach, send an instruction")
+        error = self.run.correct(req.text, req.instructor)
+        if error:
+            self.feedback("error", None, f"correction refused: {error}", {"reason": error})
+            return Verdict.reject(error)
+        ref = self._id("cmd")
+        self.feedback("ack", ref, f"ack: correction {req.text}", {"correction": req.text, "instructor": req.instructor})
+        return Verdict.accept(ref)
+
+    def _on_interrupt(self, req) -> Verdict:
+        action = req.action
+        active_run = self.run is not None and not self.run.finished
+        session = self.teach or self.free
+        ref = self._id("int")
+        if action == "pause":
+            if self.paused:
+                return Verdict.reject("already paused; send resume or stop")
+            if active_run:
+                self.run.pause()  # type: ignore[union-attr]
+            elif session is not None and session.busy:
+                session.pause()
+            self.paused = True
+            self.feedback("ack", ref, "paused", {"action": "pause"})
+        elif action == "resume":
+            if not self.paused:
+                return Verdict.reject("not paused; nothing to resume")
+            self.paused = False
+            if active_run:
+                self.run.resume()  # type: ignore[union-attr]
+            elif session is not None and session.busy:
+                session.resume()
+            self.feedback("ack", ref, "resumed", {"action": "resume"})
+        else:  # stop
+            self.paused = False
+            if active_run:
+                self.run.stop()  # type: ignore[union-attr]
+                self._run_ended()
+            elif session is not None and session.busy:
+                stopped = session.cancel()
+                self.feedback("error", self.current_ref, f"{stopped}: stopped", {"instruction": stopped, "result": "stopped"})
+                self.current_ref = None
+            else:
+                return Verdict.reject("nothing is running: stop ends an autonomous run or the running instruction")
+            self.feedback("ack", ref, "stopped", {"action": "stop"})
+        return Verdict.accept(ref)
+
+    def _run_ended(self) -> None:
+        assert self.run is not None
+        out = self.run.to_json()
+        self.feedback("done", self.run_ref, f"run ended: {out['outcome']}", out)
+
+    # -- the main loop ------------------------------------------------------------------------------
+    def tick(self) -> bool:
+        """Advance whatever is active by one tick; True when something moved."""
+        if self.paused:
+            return False
+        now = time.perf_counter()
+        if self.run is not None and not self.run.finished:
+            was = self.run.runner.busy()
+            self.run.tick()
+            if self.run.finished:
+                self._run_ended()
+                self.publish_state()
+            elif self.run.runner.busy() and not was:
+                text = self.running_text()
+                self.feedback("progress", self.run_ref, f"running: {text}",
+                              {"instruction": text, "chosen_by": self.run.decide.bb.chosen_by})
+            return self.run.runner.busy() or not self.run.waiting
+        session = self.teach or self.free
+        if session is not None and session.busy:
+            result = session.poll()
+            if result is not None:
+                self._report(self.current_ref, result)
+                self.current_ref = None
+                self.publish_state()
+            elif now - self._last_progress >= PROGRESS_PERIOD:
+                self.feedback("progress", self.current_ref, session.progress() or "running",
+                              {"instruction": self.running_text()})
+                self._last_progress = now
+            return True
+        return False
+
+    def _pace(self, moved: bool) -> float:
+        """How long to wait for commands before the next tick (motion paced at `speed` × real time)."""
+        if not moved:
+            self._pace_wall, self._pace_sim = time.perf_counter(), self.world.sim_time
+            return 0.05
+        if self.speed <= 0:
+            return 0.0
+        ahead = (self.world.sim_time - self._pace_sim) / self.speed - (time.perf_counter() - self._pace_wall)
+        return max(0.0, min(ahead, 0.5))
+
+    def serve(self) -> None:
+        """Run until SIGINT/SIGTERM or `stop()`."""
+        moved = False
+        while not self._stop.is_set():
+            try:
+                slot = self.commands.get(timeout=self._pace(moved))
+            except queue.Empty:
+                slot = None
+            if slot is not None:
+                self.process(slot)
+                while True:  # answer everything already waiting before moving on
+                    try:
+                        self.process(self.commands.get_nowait())
+                    except queue.Empty:
+                        break
+            moved = self.tick()
+            if moved and self.running_text() != self._last_running or \
+                    moved and time.perf_counter() - self._last_state >= STATE_PERIOD:
+                self._last_running = self.running_text()
+                self.publish_state()
+
+    def stop(self, *_args) -> None:
+        self._stop.set()
+
+    def close(self) -> None:
+        if self.run is not None and not self.run.finished:
+            self.run.stop()
+        self.link.close()
+        while True:  # callers still waiting get an answer
+            try:
+                slot = self.commands.get_nowait()
+            except queue.Empty:
+                break
+            slot.verdict = Verdict.reject("the daemon is shutting down")
+            slot.done.set()
+        self.world.close()
+        self.library.close()
+
+    def install_signal_handlers(self) -> None:
+        signal.signal(signal.SIGINT, self.stop)
+        signal.signal(signal.SIGTERM, self.stop)
