@@ -106,6 +106,9 @@ class Daemon:
         return "idle"
 
     def running_text(self) -> str | None:
+        """The instruction in motion now (None while paused: nothing moves)."""
+        if self.paused:
+            return None
         if self.run is not None and not self.run.finished and self.run.runner.busy():
             return self.run.decide.bb.instruction.text
         session = self.teach or self.free

@@ -174,10 +174,15 @@ class ExecutionSession:
             self._event("correction", {"text": text, "instructor": instructor, "answers": "help", "state": state})
             self.decide.give_answer(text)
         else:
-            if self.runner.busy():
-                self.runner.halt()
+            last = self.runner.outcome()
+            halted = self.runner.paused and last is not None and last.reason == "halted"
+            if self.runner.busy() or halted:
+                # the step in motion (or halted by a pause) is the one being replaced
+                if not halted:
+                    self.runner.halt()
                 base = self._pending
                 wrong = self.decide.bb.instruction.text
+                self.runner.bb.outcome = None
             elif self.taken:
                 base = self.taken.pop()
                 wrong = base.step.instruction
