@@ -155,7 +155,8 @@ class Verdict(BaseModel):
         return cls(ok=False, id=None, error=error)
 
     def to_bytes(self) -> bytes:
-        return self.model_dump_json().encode()
+        # json.dumps: ~5x cheaper than model_dump_json, and this runs in the reply path of every query
+        return json.dumps({"ok": self.ok, "id": self.id, "error": self.error}).encode()
 
 
 class Feedback(BaseModel):
@@ -206,11 +207,15 @@ def parse_request(kind: str, payload: bytes | bytearray | memoryview | str) -> R
     model = REQUEST_MODELS.get(kind)
     if model is None:
         raise RequestError(f"unknown command kind {kind!r}; valid kinds: {', '.join(COMMANDS)}")
-    example = json.dumps(model.model_config["json_schema_extra"]["example"])
     raw = payload.encode() if isinstance(payload, str) else bytes(payload)
     if len(raw) > MAX_PAYLOAD:
         raise RequestError(
             f"{kind} request of {len(raw)} bytes is over the {MAX_PAYLOAD_TEXT} limit ({MAX_PAYLOAD} bytes)")
+    try:  # fast path (~3 µs, in pydantic-core); the slow path below only exists to explain failures
+        return model.model_validate_json(raw)
+    except ValidationError:
+        pass
+    example = json.dumps(model.model_config["json_schema_extra"]["example"])
     if not raw.strip():
         raise RequestError(f"empty {kind} request; send a JSON object such as {example}")
     try:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 import logging
 import threading
+import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -22,6 +23,8 @@ log = logging.getLogger("executive.link")
 
 Handler = Callable[[str, Request], Verdict]
 _JSON = zenoh.Encoding.APPLICATION_JSON
+#: seconds; a handler slower than this delays every other command and feedback (it holds the GIL)
+SLOW_HANDLER = 0.010
 
 
 class LinkError(RuntimeError):
@@ -66,8 +69,7 @@ class LinkServer:
             try:
                 with query:
                     verdict = self._verdict(kind, query)
-                    query.reply(query.key_expr, verdict.to_bytes(), encoding=_JSON,
-                                congestion_control=zenoh.CongestionControl.BLOCK)
+                    query.reply(query.key_expr, verdict.to_bytes(), encoding=_JSON)
             except Exception:  # an exception escaping here would be lost inside Zenoh's thread
                 log.exception("replying to a %s query failed", kind)
         return on_query
@@ -80,7 +82,12 @@ class LinkServer:
             self._count("invalid")
             return Verdict.reject(str(exc))
         try:
+            started = time.perf_counter()
             verdict = self._handler(kind, request)
+            took = time.perf_counter() - started
+            if took > SLOW_HANDLER:
+                log.warning("the %s handler took %.1f ms in Zenoh's callback thread; it should only validate"
+                            " and enqueue", kind, took * 1e3)
             if not isinstance(verdict, Verdict):
                 raise TypeError(f"handler returned {type(verdict).__name__}, not a Verdict")
         except Exception as exc:
