@@ -1,0 +1,234 @@
+"""Abstraction (seed 4.1.1, 4.1.2 step 2): options and features relative to a subtask's parameters.
+
+A subtask learned from `move to cup, pick up cup, move to table` must also fetch a bowl. So its
+options are written over parameters (`move to A`, `pick up A`, `move to B`, `done`) and its
+features are relative to them: the parameter's own feature (`A` → `right gripper`, `B`,
+`other`), and the context features (robot, grippers) with every value that names a bound object
+replaced by its parameter and every other object name by `other` (`robot` → `at A` / `at other`
+/ `home`). Values that name no object (`empty`, `home`, `raw`, 3, True) stay literal. At run time
+a value never seen in learning is an object of the new world, hence `other`: that is what lets a
+fetch learned in the kitchen run in the dining room.
+
+Instructions are compared by their *head* (verb, relation, amount, gripper, which slots are
+filled; or a call's name and arity) and their *arguments* (object, reference; a call's args).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from executive.language import LanguageError, parse, parse_option
+from executive.vocabulary import Instruction, SubtaskCall
+
+#: parameter names, in order of first appearance in a pattern
+LETTERS = tuple("ABCDEFGHIJKLMNOPQRSTUVWXYZ")
+OTHER = "other"
+NOT_A_FEATURE = "n/a"  # a parameter bound to something with no feature of its own (a peg)
+DONE = "done"
+CALL_RE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*$")
+
+Head = tuple  # ("i", verb, relation, amount, gripper, has_obj, has_ref) | ("c", name, arity)
+
+
+@dataclass(frozen=True)
+class Token:
+    """One instruction or call split into what it does (head) and what it does it to (args)."""
+
+    head: Head
+    args: tuple[str, ...]
+
+    @property
+    def is_call(self) -> bool:
+        return self.head[0] == "c"
+
+    @property
+    def text(self) -> str:
+        return render(self.head, self.args)
+
+
+def _restore_case(text: str, lowered: str | None) -> str | None:
+    """parse() lowercases; the library's names keep their case (`bin A`), so take them back from the text."""
+    if lowered is None:
+        return None
+    squeezed = re.sub(r"\s+", " ", text.strip())
+    i = squeezed.lower().find(lowered)
+    return squeezed[i:i + len(lowered)] if i >= 0 else lowered
+
+
+def tokenize(text: str) -> Token:
+    """A token for an instruction or call text; raises ValueError naming what is wrong."""
+    m = CALL_RE.match(text)
+    if m:
+        call = parse_option(text)
+        assert isinstance(call, SubtaskCall)
+        return Token(("c", call.name, len(call.args)), tuple(call.args))
+    try:
+        ins = parse(text)
+    except LanguageError as exc:
+        raise ValueError(f"not an instruction or subtask call: {text!r} ({exc})") from None
+    obj, ref = _restore_case(text, ins.obj), _restore_case(text, ins.ref)
+    head = ("i", ins.verb, ins.relation, ins.amount, ins.gripper, obj is not None, ref is not None)
+    return Token(head, tuple(a for a in (obj, ref) if a is not None))
+
+
+def render(head: Head, args: Sequence[str]) -> str:
+    if head[0] == "c":
+        return SubtaskCall(head[1], tuple(args)).text
+    _, verb, relation, amount, gripper, has_obj, has_ref = head
+    it = iter(args)
+    obj = next(it) if has_obj else None
+    ref = next(it) if has_ref else None
+    return Instruction(verb, obj, relation, ref, amount, gripper).text
+
+
+def abstract_window(tokens: Sequence[Token]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(pattern, values): arguments renamed A, B, … by first appearance; equal names share a letter
+    (Algorithm 4.3's feature pattern: which roles repeat)."""
+    names: dict[str, str] = {}
+    pattern = []
+    for t in tokens:
+        args = []
+        for a in t.args:
+            if a not in names:
+                names[a] = LETTERS[len(names)]
+            args.append(names[a])
+        pattern.append(render(t.head, args))
+    return tuple(pattern), tuple(names)
+
+
+def connected(tokens: Sequence[Token]) -> bool:
+    """The steps form one piece of work: linking steps that act on a common name, every step is
+    reached from every other. Two unrelated actions that happen to follow each other are not a skill."""
+    if not tokens or not any(t.args for t in tokens):
+        return False
+    reached = {0}
+    names = set(tokens[0].args)
+    grew = True
+    while grew:
+        grew = False
+        for i, t in enumerate(tokens):
+            if i not in reached and set(t.args) & names:
+                reached.add(i)
+                names.update(t.args)
+                grew = True
+    return len(reached) == len(tokens)
+
+
+def unify(pattern: Sequence[Token], window: Sequence[Token], params: Sequence[str]) -> dict[str, str] | None:
+    """The binding (parameter → name) under which `window` is `pattern`, or None. Injective:
+    two parameters never bind the same name (A ≠ B is part of the pattern)."""
+    if len(pattern) != len(window):
+        return None
+    binding: dict[str, str] = {}
+    used: dict[str, str] = {}
+    pset = set(params)
+    for p, w in zip(pattern, window):
+        if p.head != w.head:
+            return None
+        for pa, wa in zip(p.args, w.args):
+            if pa not in pset:  # a constant of the pattern
+                if pa != wa:
+                    return None
+                continue
+            if binding.setdefault(pa, wa) != wa or used.setdefault(wa, pa) != pa:
+                return None
+    return binding
+
+
+def substitute(text: str, binding: Mapping[str, str]) -> str:
+    """An abstract option made concrete: `put A on B` with A=blue disk, B=right peg."""
+    if text == DONE or not binding:
+        return text
+    t = tokenize(text)
+    return render(t.head, [binding.get(a, a) for a in t.args])
+
+
+def abstract_text(text: str, binding: Mapping[str, str]) -> str:
+    """A concrete option written over the frame's parameters (for corrections inside a subtask)."""
+    if text == DONE or not binding:
+        return text
+    inverse = {v: k for k, v in binding.items()}
+    t = tokenize(text)
+    return render(t.head, [inverse.get(a, a) for a in t.args])
+
+
+@dataclass(frozen=True)
+class Abstraction:
+    """How a subtask sees a state: its parameters' features and the context, relative to a binding."""
+
+    params: tuple[str, ...]
+    param_features: tuple[str, ...]  # parameters that were a state feature in some instance
+    context: tuple[str, ...]  # non-object features the subtask reads (robot, grippers, ...)
+    literals: frozenset = field(default_factory=frozenset)  # values that name no object
+    prefixes: tuple[str, ...] = ()  # "at" in "at blue disk"
+
+    def value(self, v: Any, inverse: Mapping[str, str]) -> Any:
+        if not isinstance(v, str):
+            return v
+        if v in inverse:
+            return inverse[v]
+        for p in self.prefixes:
+            if v.startswith(p + " "):
+                rest = v[len(p) + 1:]
+                return f"{p} {inverse.get(rest, OTHER)}" if rest not in self.literals else v
+        if v in self.literals:
+            return v
+        return OTHER
+
+    def relative(self, state: Mapping[str, Any], binding: Mapping[str, str]) -> dict[str, Any]:
+        inverse = {v: k for k, v in binding.items()}
+        out: dict[str, Any] = {}
+        for p in self.param_features:
+            name = binding.get(p)
+            if name is None:
+                continue  # unbound (a suggestion still being matched): missing, not a value
+            v = state.get(name)
+            out[p] = NOT_A_FEATURE if v is None else self.value(v, inverse)
+        for f in self.context:
+            v = state.get(f)
+            if v is not None:
+                out[f] = self.value(v, inverse)
+        return out
+
+    def to_dict(self) -> dict:
+        return {"params": list(self.params), "param_features": list(self.param_features),
+                "context": list(self.context), "literals": sorted(self.literals, key=lambda v: (type(v).__name__, v)),
+                "prefixes": list(self.prefixes)}
+
+    @classmethod
+    def from_dict(cls, obj: Mapping) -> "Abstraction":
+        return cls(tuple(obj["params"]), tuple(obj["param_features"]), tuple(obj["context"]),
+                   frozenset(obj["literals"]), tuple(obj["prefixes"]))
+
+
+def build_abstraction(params: Sequence[str], instances: Iterable[tuple[Sequence[Mapping], Mapping[str, str]]],
+                      entities: set[str]) -> Abstraction:
+    """From the instances (states seen, binding): which parameters are features, which context
+    features exist, which values are literal and which prefixes wrap object names."""
+    pf: set[str] = set()
+    context: set[str] = set()
+    literals: set = set()
+    prefixes: set[str] = set()
+    for states, binding in instances:
+        for s in states:
+            for p, name in binding.items():
+                if name in s:
+                    pf.add(p)
+            for f, v in s.items():
+                if f in entities or v is None:
+                    continue
+                context.add(f)
+            for v in s.values():
+                if not isinstance(v, str) or v in entities:
+                    continue
+                head, _, rest = v.partition(" ")
+                if rest and rest in entities:
+                    prefixes.add(head)
+                else:
+                    literals.add(v)
+    order = {p: i for i, p in enumerate(params)}
+    return Abstraction(tuple(params), tuple(sorted(pf, key=order.__getitem__)), tuple(sorted(context)),
+                       frozenset(literals), tuple(sorted(prefixes)))

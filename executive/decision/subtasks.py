@@ -1,0 +1,395 @@
+"""Subtask identification (seed 4.1.2 step 1, Algorithm 4.3) and the Figure 4.3 histogram.
+
+Algorithm 4.3 slides windows of 2 to 4 instructions over every demonstration and counts each
+action series together with its feature pattern (which roles repeat: `move to A, pick up A,
+move to B, put A on B`). A series counted more than `threshold` × N times (N: instructions in
+all demonstrations) is a candidate. Only *connected* series count: every step after the first
+acts on something an earlier step acted on, so two unrelated actions that happen to follow each
+other are not a skill.
+
+Sliding windows overlap, so every real skill comes with shifted copies (`pick up A, move to B,
+put A on B, move to C`) that are counted almost as often. Overlaps are resolved like this:
+
+1. **Primary subtasks, by coverage.** Repeatedly take the candidate whose non-overlapping
+   instances cover the most instructions (ties: longer, then by text). Its instances become
+   spans. Every other candidate keeps only the instances that do not *cross* a chosen span
+   (partially overlap it); of those, the ones outside all spans are its standalone instances,
+   and it must still have more than threshold × N of them to be chosen next. A shifted copy
+   crosses every instance of the real skill and drops out; the real skill tiles the
+   demonstrations, which is why it covers most.
+2. **Shared sub-series.** A candidate whose instances lie inside the spans of two or more
+   different primary subtasks is kept as a nested subtask (reuse potential, the seed's step 1),
+   provided it is maximal: a longer shared series inside the same primary subtasks wins over
+   its own sub-series. So risotto's `move to A, pick up A, move to B` (inside fetch-and-put and
+   fetch-and-pour) becomes `fetch`, while Hanoi, with one primary subtask, gets none.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from .abstraction import DONE, Abstraction, Token, abstract_window, connected, substitute, tokenize
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """(state, instruction text) steps, normally ending with (final state, "done")."""
+
+    steps: tuple[tuple[dict, str], ...]
+    instructor: str | None = None
+    weight: float = 1.0
+    task: str | None = None
+
+    @property
+    def actions(self) -> list[tuple[dict, str]]:
+        """The steps that are actions (everything but `done`)."""
+        return [s for s in self.steps if s[1] != DONE]
+
+
+def as_demonstration(demo: Any) -> Demonstration:
+    """Accepts a Demonstration, a list of (state, text), or a dict with `steps` (+ instructor, weight, task)."""
+    if isinstance(demo, Demonstration):
+        return demo
+    if isinstance(demo, Mapping):
+        steps = demo["steps"]
+        extra = {k: demo[k] for k in ("instructor", "weight", "task") if k in demo}
+    else:
+        steps, extra = demo, {}
+    out = []
+    for i, step in enumerate(steps):
+        if len(step) != 2:
+            raise ValueError(f"a demonstration step is (state, instruction text); step {i} has {len(step)} items")
+        state, text = step
+        if not isinstance(text, str) or not text.strip():
+            raise ValueError(f"step {i}: the instruction must be a non-empty text, got {text!r}")
+        out.append((dict(state), text.strip()))
+    w = float(extra.get("weight", 1.0))
+    if not w > 0:
+        raise ValueError(f"a demonstration weight must be positive, got {w!r}")
+    return Demonstration(tuple(out), extra.get("instructor"), w, extra.get("task"))
+
+
+def as_demonstrations(demos: Iterable[Any]) -> list[Demonstration]:
+    return [as_demonstration(d) for d in demos]
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """An action series with its feature pattern, as Algorithm 4.3 counts it."""
+
+    pattern: tuple[str, ...]  # abstract texts over A, B, …
+    params: tuple[str, ...]
+    count: int  # windows counted (C[al, fp])
+    instances: tuple[tuple[int, int], ...] = ()  # (demonstration, start) kept after overlap resolution
+    nested_in: tuple[tuple[str, ...], ...] = ()  # primary patterns that contain it (shared sub-series)
+
+    @property
+    def length(self) -> int:
+        return len(self.pattern)
+
+    @property
+    def nested(self) -> bool:
+        return bool(self.nested_in)
+
+
+def _token_lists(demos: Sequence[Demonstration]) -> list[list[Token]]:
+    return [[tokenize(text) for _s, text in d.actions] for d in demos]
+
+
+def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int]) -> tuple[dict, dict]:
+    """C[pattern] and every occurrence (demonstration, start) of each connected pattern."""
+    counts: dict[tuple[str, ...], int] = defaultdict(int)
+    where: dict[tuple[str, ...], list[tuple[int, int]]] = defaultdict(list)
+    params: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for l in lengths:
+        for di, toks in enumerate(tokens):
+            for start in range(len(toks) - l + 1):
+                window = toks[start:start + l]
+                if not connected(window):
+                    continue
+                pattern, values = abstract_window(window)
+                counts[pattern] += 1
+                where[pattern].append((di, start))
+                params[pattern] = tuple(chr(ord("A") + i) for i in range(len(values)))
+    return dict(counts), {"where": dict(where), "params": params}
+
+
+def _relation(span: tuple[int, int], inst: tuple[int, int]) -> str:
+    """disjoint | inside | crosses, of instance [a, b) against span [s, e)."""
+    (s, e), (a, b) = span, inst
+    if b <= s or a >= e:
+        return "disjoint"
+    if s <= a and b <= e:
+        return "inside"
+    return "crosses"
+
+
+def _non_overlapping(starts: Sequence[tuple[int, int]], length: int) -> list[tuple[int, int]]:
+    out, last = [], {}
+    for di, st in sorted(starts):
+        if st >= last.get(di, -1):
+            out.append((di, st))
+            last[di] = st + length
+    return out
+
+
+def find_subtasks(demos: Iterable[Any], min_len: int = 2, max_len: int = 4,
+                  threshold: float = 0.1) -> list[Candidate]:
+    """Algorithm 4.3 with the overlap resolution of the module docstring.
+
+    Returns the primary subtasks (coverage order) then the shared sub-series (shortest first).
+    """
+    if not 2 <= min_len <= max_len:
+        raise ValueError("window lengths need 2 <= min_len <= max_len")
+    ds = as_demonstrations(demos)
+    tokens = _token_lists(ds)
+    n = sum(len(t) for t in tokens)
+    counts, info = count_windows(tokens, range(min_len, max_len + 1))
+    where, params = info["where"], info["params"]
+    bar = threshold * n
+    pool = {p for p, c in counts.items() if c > bar}
+    spans: dict[int, list[tuple[tuple[int, int], tuple[str, ...]]]] = defaultdict(list)
+    primary: list[Candidate] = []
+
+    def classify(pattern):
+        standalone, inside = [], defaultdict(list)
+        l = len(pattern)
+        for di, st in where[pattern]:
+            rels = [(_relation(sp, (st, st + l)), owner) for sp, owner in spans[di]]
+            if any(r == "crosses" for r, _ in rels):
+                continue
+            owners = [o for r, o in rels if r == "inside"]
+            if owners:
+                inside[owners[0]].append((di, st))
+            else:
+                standalone.append((di, st))
+        return _non_overlapping(standalone, l), inside
+
+    while pool:
+        best = None
+        for p in sorted(pool):
+            alone, _ = classify(p)
+            if len(alone) <= bar:
+                continue
+            key = (-len(alone) * len(p), -len(p), p)
+            if best is None or key < best[0]:
+                best = (key, p, alone)
+        if best is None:
+            break
+        _, p, alone = best
+        pool.discard(p)
+        primary.append(Candidate(p, params[p], counts[p], tuple(alone)))
+        for di, st in alone:
+            spans[di].append(((st, st + len(p)), p))
+
+    shared: list[Candidate] = []
+    for p in pool:
+        _, inside = classify(p)
+        if len(inside) >= 2:
+            shared.append(Candidate(p, params[p], counts[p], tuple(sorted(x for v in inside.values() for x in v)),
+                                    tuple(sorted(inside))))
+    kept = []
+    for c in shared:
+        if any(o is not c and o.nested_in == c.nested_in and o.length > c.length and _contains(o.pattern, c.pattern)
+               for o in shared):
+            continue
+        kept.append(c)
+    kept.sort(key=lambda c: (c.length, c.pattern))
+    return primary + kept
+
+
+def _contains(long: Sequence[str], short: Sequence[str]) -> bool:
+    """Whether `short` is, up to renaming its parameters, a contiguous sub-series of `long`."""
+    lt = [tokenize(t) for t in long]
+    for i in range(len(long) - len(short) + 1):
+        if abstract_window(lt[i:i + len(short)])[0] == tuple(short):
+            return True
+    return False
+
+
+@dataclass(frozen=True)
+class LengthStats:
+    """Figure 4.3 for one action-series length."""
+
+    length: int
+    windows: int  # windows of this length (connected or not)
+    series: int  # distinct action series with their feature pattern
+    recurring: int  # of those, the ones seen at least twice
+    instances: int  # windows that are instances of a recurring series
+    top: int  # instances of the most frequent series
+    top_pattern: tuple[str, ...] = field(default_factory=tuple)
+
+    def to_json(self) -> dict:
+        return {"length": self.length, "windows": self.windows, "series": self.series,
+                "recurring": self.recurring, "instances": self.instances, "top": self.top,
+                "top_pattern": list(self.top_pattern)}
+
+
+def histogram(demos: Iterable[Any], max_len: int = 8) -> list[LengthStats]:
+    """Instances of action series per length 1..max_len (Figure 4.3), for `executive library stats`.
+
+    Here every window counts (connected or not), so the figure shows how repetition falls off
+    with length, which is what bounds Algorithm 4.3's window to four.
+    """
+    ds = as_demonstrations(demos)
+    tokens = _token_lists(ds)
+    out = []
+    for l in range(1, max_len + 1):
+        c: dict[tuple[str, ...], int] = defaultdict(int)
+        total = 0
+        for toks in tokens:
+            for st in range(len(toks) - l + 1):
+                c[abstract_window(toks[st:st + l])[0]] += 1
+                total += 1
+        rec = {p: k for p, k in c.items() if k >= 2}
+        top = max(c.items(), key=lambda kv: (kv[1], kv[0]), default=((), 0))
+        out.append(LengthStats(l, total, len(c), len(rec), sum(rec.values()), top[1], top[0]))
+    return out
+
+
+@dataclass(frozen=True)
+class Subtask:
+    """A learned, parametrised subtask: what it does (template) and how it sees states (abstraction).
+
+    `template` is written over its parameters and may call shorter subtasks (`fetch(A, B)`,
+    `put A on B`); `flat` is the same work in primitive instructions, which is what a live
+    demonstration is matched against. `owned` are the context features it determines (the
+    robot's place, its grippers): its callers do not see them (see hierarchy.py); `hidden` are
+    the features its own view leaves out because the subtasks it calls own them.
+    """
+
+    name: str
+    params: tuple[str, ...]
+    template: tuple[str, ...]
+    flat: tuple[str, ...]
+    abstraction: "Abstraction"
+    owned: tuple[str, ...] = ()
+    hidden: tuple[str, ...] = ()
+
+    @property
+    def signature(self) -> str:
+        return f"{self.name}({', '.join(self.params)})"
+
+    def call(self, args: Sequence[str]) -> str:
+        return f"{self.name}({', '.join(args)})"
+
+    def view(self, state: Mapping[str, Any], binding: Mapping[str, str]) -> dict[str, Any]:
+        rel = self.abstraction.relative(state, binding)
+        for f in self.hidden:
+            rel.pop(f, None)
+        return rel
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "params": list(self.params), "template": list(self.template),
+                "flat": list(self.flat), "abstraction": self.abstraction.to_dict(),
+                "owned": list(self.owned), "hidden": list(self.hidden)}
+
+    @classmethod
+    def from_dict(cls, obj: Mapping) -> "Subtask":
+        return cls(obj["name"], tuple(obj["params"]), tuple(obj["template"]), tuple(obj["flat"]),
+                   Abstraction.from_dict(obj["abstraction"]), tuple(obj["owned"]), tuple(obj["hidden"]))
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """A known subtask whose start matches the last instructions (seed 5.6)."""
+
+    call: str  # `fetch_put(blue disk, right peg)`; unbound parameters print as `?`
+    name: str
+    parameters: dict[str, str]
+    likelihood: float
+    matched: int  # how many of the last instructions match its start
+
+    def to_json(self) -> dict:
+        return {"call": self.call, "name": self.name, "parameters": dict(self.parameters),
+                "likelihood": self.likelihood, "matched": self.matched}
+
+
+class _Bound:
+    """A subtask diagram seen through a binding, so Algorithm 4.2's Matcher can score it on
+    concrete states and instructions."""
+
+    def __init__(self, subtask: Subtask, diagram, binding: Mapping[str, str]) -> None:
+        self.subtask, self.diagram, self.binding = subtask, diagram, dict(binding)
+
+    def decide(self, state: Mapping[str, Any]):
+        from .diagram import Decision
+        d = self.diagram.decide(self.subtask.view(state, self.binding))
+        opts = [substitute(o, self.binding) for o in d.options]
+        return Decision(d.kind, opts[0] if d.kind == "choice" else None, opts, {})
+
+
+class SubtaskMatcher:
+    """Watches a demonstration and offers known subtasks whose start matches its last instructions.
+
+    Each suggestion is a subtask and a binding under which the last k instructions (k < the
+    subtask's length) are the first k steps of its primitive pattern. Its likelihood is
+    Algorithm 4.2's (the Matcher of matching.py, over the subtask's diagram seen through the
+    binding; the same per-step rule as matching.Matcher) on those k steps, normalised over the
+    suggestions; longer matches come first
+    when likelihoods tie. Only fully bound calls are offered unless `partial=True`, because the
+    robot can only complete a subtask whose parameters it knows.
+    """
+
+    def __init__(self, source, *, eps: float = 0.05, partial: bool = False, min_match: int = 1) -> None:
+        subtasks = getattr(source, "subtasks", None)
+        diagrams = getattr(source, "diagrams", None)
+        if subtasks is None:
+            pairs = dict(source)
+            subtasks = {n: s for n, (s, _d) in pairs.items()}
+            diagrams = {n: d for n, (_s, d) in pairs.items()}
+        self.subtasks: dict[str, Subtask] = dict(subtasks)
+        self.diagrams = dict(diagrams)
+        self.eps, self.partial, self.min_match = eps, partial, min_match
+        self.history: list[tuple[dict, Token]] = []
+
+    def reset(self) -> None:
+        self.history.clear()
+
+    def observe(self, state: Mapping[str, Any], instruction: str) -> None:
+        if instruction.strip() == DONE:
+            self.history.clear()
+            return
+        self.history.append((dict(state), tokenize(instruction)))
+        longest = max((len(s.flat) for s in self.subtasks.values()), default=1)
+        del self.history[:-longest]
+
+    def suggestions(self) -> list[Suggestion]:
+        from .abstraction import unify
+        found = []
+        for name in sorted(self.subtasks):
+            st = self.subtasks[name]
+            flat = [tokenize(t) for t in st.flat]
+            for k in range(min(len(self.history), len(flat) - 1), self.min_match - 1, -1):
+                recent = self.history[-k:]
+                binding = unify(flat[:k], [t for _s, t in recent], st.params)
+                if binding is None:
+                    continue
+                if not self.partial and set(binding) != set(st.params):
+                    break
+                found.append((st, binding, recent))
+                break
+        if not found:
+            return []
+        scores = {}
+        for i, (st, b, recent) in enumerate(found):
+            bound = _Bound(st, self.diagrams[st.name], b)
+            log = 0.0
+            for state, tok in recent:  # Algorithm 4.2's rule, as in matching.Matcher
+                opts = bound.decide(state).options
+                log += math.log((1.0 - self.eps) / len(opts) if tok.text in opts else self.eps)
+            scores[i] = log
+        top = max(scores.values())
+        raw = {i: math.exp(v - top) for i, v in scores.items()}
+        z = sum(raw.values())
+        out = []
+        for i, (st, b, recent) in enumerate(found):
+            args = [b.get(p, "?") for p in st.params]
+            out.append(Suggestion(st.call(args), st.name, {p: b[p] for p in st.params if p in b},
+                                  raw[i] / z, len(recent)))
+        out.sort(key=lambda s: (-s.likelihood, -s.matched, s.name))
+        return out
