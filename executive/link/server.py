@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import logging
+import re
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -47,7 +48,9 @@ class LinkServer:
         try:
             self._session = zenoh.open(config)
         except Exception as exc:
-            raise LinkError(f"cannot open the Zenoh session (is the listen endpoint in use?): {exc}") from None
+            reason = re.sub(r"\s+at /\S+?\.rs:\d+\.?", "", str(exc)).replace("[", "").replace("]", "")
+            hint = " (is another daemon listening there?)" if "in use" in reason else ""
+            raise LinkError(f"cannot open the Zenoh session: {reason}{hint}") from None
         try:
             self._feedback = self._session.declare_publisher(
                 self.keys.feedback, encoding=_JSON, congestion_control=zenoh.CongestionControl.BLOCK,

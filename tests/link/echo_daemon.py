@@ -3,7 +3,7 @@
 It accepts instructions that start with "pick up" and plays the seed's cues for them (ack, two
 progress, success) from a worker thread, as the real daemon's tree would; everything else is refused
 with a reason and an `error` cue. The instruction "crash" makes the handler raise, to show that a
-failing handler still yields one verdict. SIGTERM/SIGINT close the server and exit 0 (taken with
+failing handler still yields one verdict. `execute` of task "burst" publishes from four threads at once. SIGTERM/SIGINT close the server and exit 0 (taken with
 ShutdownSignals: a Python signal handler can miss them once Zenoh's threads run).
 """
 
@@ -38,8 +38,18 @@ def main(argv: list[str] | None = None) -> int:
             work.put(("refuse", None, request.text))
             return Verdict.reject(f"cannot {request.text!r}: this toy daemon only does 'pick up X'")
         cid = f"c{next(ids)}"
+        if kind == "execute" and request.task == "burst":
+            threads = [threading.Thread(target=burst, args=(cid, t, request.max_steps or 50)) for t in range(4)]
+            for t in threads:
+                t.start()
+            return Verdict.accept(cid)
         work.put((kind, cid, getattr(request, "text", kind)))
         return Verdict.accept(cid)
+
+    def burst(cid, thread, count):
+        """Four threads publishing at once: seq must still be gapless and in order on the wire."""
+        for i in range(count):
+            server.publish_feedback("progress", cid, f"burst {thread}.{i}", {"thread": thread, "i": i})
 
     server = LinkServer(args.robot, make_config("daemon", listen=args.listen), handler)
 

@@ -112,3 +112,23 @@ def test_clients_of_another_robot_do_not_reach_this_daemon(daemon):
         assert not stranger.wait_for_daemon(0.5)
         with pytest.raises(NoReply, match="robot 'r2d2'"):
             stranger.interrupt("pause", timeout=2)
+
+
+def test_feedback_published_from_four_threads_at_once_stays_gapless_and_ordered(client):
+    verdict = client.execute("burst", max_steps=50)
+    assert verdict["ok"]
+    seen = []
+    while len(seen) < 200:
+        msg = client.feedback().get(timeout=20)
+        if msg["ref"] == verdict["id"]:
+            seen.append(msg)
+    seqs = [m["seq"] for m in seen]
+    assert seqs == list(range(seqs[0], seqs[0] + 200))
+    for thread in range(4):  # each thread's own messages keep their order too
+        assert [m["data"]["i"] for m in seen if m["data"]["thread"] == thread] == list(range(50))
+
+
+def test_a_second_daemon_on_a_taken_endpoint_fails_with_a_clear_reason(daemon):
+    from executive.link import LinkError, LinkServer, Verdict, make_config
+    with pytest.raises(LinkError, match="Address already in use.*another daemon"):
+        LinkServer("pr2", make_config("daemon", listen=daemon.endpoint), lambda k, r: Verdict.accept("x"))
