@@ -57,6 +57,10 @@ class FlatPolicy:
         action = ("finish" if len(stack) == 1 else "return") if d.option == DONE else "instruction"
         return Choice("choice", action, d.option, (d.option,), frame.diagram, dict(d.utilities))
 
+    def choices(self, stack: list[Frame]) -> list[str]:
+        """Every option the deciding diagram knows, concrete (what a help request can offer)."""
+        return list(self.diagrams[stack[-1].diagram].options)
+
     def frame_for_call(self, call_text: str, stack: list[Frame]) -> Frame:
         raise KeyError(f"this task has no subtasks; '{call_text}' is not a known subtask")
 

@@ -1,0 +1,173 @@
+"""`executive demo hanoi`: the daemon and a scripted instructor in two processes, end to end.
+
+The instructor (this process) teaches the 20 study demonstrations of section 6.1.4 over Zenoh,
+learns, runs autonomously from all 27 start states, answers each help request with one
+correction, and runs the 27 again. Everything goes through the public interfaces: Zenoh for the
+robot, the library file for learning.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections import Counter
+from collections.abc import Callable
+
+from executive.link import LinkClient, make_config
+from executive.memory import Library
+from executive.session.learning import learn_task
+from executive.studies.hanoi import ALL_CODES, code_from_state, shortest_path
+from executive.studies.hanoi_instructions import disk_move, initial_for, study_script_lines
+
+Say = Callable[[str], None]
+
+
+def free_endpoint() -> str:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
+
+
+def next_instruction(state: dict, disk: str, peg: str) -> str:
+    """The primitive instruction that advances the disk move (disk → peg) from `state`."""
+    holding = state.get("right gripper") == disk or state.get("left gripper") == disk
+    at = state.get("robot", "")
+    if holding:
+        return f"put {disk} on {peg}" if at == f"at {peg}" else f"move to {peg}"
+    return f"pick up {disk}" if at == f"at {disk}" else f"move to {disk}"
+
+
+def correction_for(help_data: dict) -> str:
+    """What a knowledgeable instructor answers: the optimal move, as a call if the level offers one."""
+    state = help_data["state"]
+    held = next((state[g] for g in ("right gripper", "left gripper") if state.get(g, "empty") != "empty"), None)
+    if held is not None:  # finish the move under way: put the disk where the shortest solution continues
+        peg = min(_legal_pegs(state, held), key=lambda p: len(shortest_path(code_from_state({**state, held: p}))))
+        return next_instruction(state, held, peg)
+    code = code_from_state(state)
+    path = shortest_path(code)
+    if len(path) < 2:
+        return "done"
+    disk, peg = disk_move(path[0], path[1])
+    offered = list(help_data.get("options") or []) + list(help_data.get("choices") or [])
+    for option in offered:
+        if "(" in option and option.endswith(")"):
+            args = [a.strip() for a in option[option.index("(") + 1:-1].split(",")]
+            if args[:2] == [disk, peg]:
+                return option
+    return next_instruction(state, disk, peg)
+
+
+def _legal_pegs(state: dict, disk: str) -> list[str]:
+    from executive.studies.hanoi import SIZE
+    pegs = []
+    for peg in ("left peg", "middle peg", "right peg"):
+        on = [d for d in SIZE if state.get(d) == peg]
+        if all(SIZE[d] > SIZE[disk] for d in on):
+            pegs.append(peg)
+    return pegs
+
+
+class Instructor:
+    def __init__(self, client: LinkClient, say: Say) -> None:
+        self.client = client
+        self.fb = client.feedback()
+        self.say = say
+
+    def wait(self, ref: str, kinds: tuple[str, ...], timeout: float = 300.0) -> dict:
+        return self.fb.wait(lambda m: m.get("ref") == ref and m["kind"] in kinds, timeout)
+
+    def teach(self, line: dict) -> None:
+        v = self.client.demonstration("start", line["task"], line["instructor"], timeout=60)
+        if not v["ok"]:
+            raise RuntimeError(f"demonstration start refused: {v['error']}")
+        for text in line["instructions"]:
+            v = self.client.instruction(text, line["instructor"], timeout=30)
+            if not v["ok"]:
+                raise RuntimeError(f"instruction '{text}' refused: {v['error']}")
+            result = self.wait(v["id"], ("success", "error"))
+            if result["kind"] != "success":
+                raise RuntimeError(f"instruction '{text}' failed: {result['text']}")
+        v = self.client.demonstration("finish", timeout=60)
+        if not v["ok"]:
+            raise RuntimeError(f"finish refused: {v['error']}")
+
+    def run(self, code: str, correct: bool) -> tuple[str, int, dict]:
+        """One autonomous run from `code`: (first help reason or 'solved', corrections given, done data)."""
+        v = self.client.execute("hanoi", initial_for(code), timeout=60)
+        if not v["ok"]:
+            raise RuntimeError(f"execute refused: {v['error']}")
+        first, corrections = "solved", 0
+        while True:
+            msg = self.wait(v["id"], ("help", "done"))
+            if msg["kind"] == "done":
+                return first, corrections, msg["data"]
+            if first == "solved":
+                first = msg["data"]["reason"]
+            if not correct or corrections >= 40:
+                self.client.interrupt("stop", timeout=30)
+                continue
+            answer = correction_for(msg["data"])
+            cv = self.client.correction(answer, "demo-corrector", timeout=30)
+            corrections += 1
+            if not cv["ok"]:
+                raise RuntimeError(f"correction '{answer}' refused: {cv['error']}")
+
+
+def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0) -> int:
+    endpoint = free_endpoint()
+    cmd = [sys.executable, "-m", "executive", "--library", library_dir, "run", "hanoi", "--listen", endpoint,
+           "--speed", str(speed), "--quiet"]
+    daemon = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    t0 = time.time()
+    client = None
+    try:
+        client = LinkClient("pr2", make_config("client", connect=endpoint))
+        if not client.wait_for_daemon(120):
+            raise RuntimeError(f"the daemon did not come up: {daemon.poll()}")
+        say(f"daemon up on {endpoint} (pid {daemon.pid}); library {library_dir}")
+        who = Instructor(client, say)
+        lines = [json.loads(line) for line in study_script_lines()]
+        for i, line in enumerate(lines, 1):
+            who.teach(line)
+            say(f"taught demonstration {i:2d}/{len(lines)} ({line['instructor']}, {len(line['instructions'])} instructions)")
+        with Library(library_dir) as lib:
+            report = learn_task(lib, "hanoi")
+        say(f"learned hanoi v{report.version} from {report.demonstrations} demonstrations")
+        first = {}
+        total_corrections = 0
+        for code in ALL_CODES:
+            outcome, corrections, data = who.run(code, correct=True)
+            first[code] = outcome
+            total_corrections += corrections
+            say(f"  run from {code}: {outcome}" + (f", {corrections} correction(s), then {data['outcome']}"
+                                                     if corrections else ""))
+        counts = Counter(first.values())
+        say(_table("first pass", first))
+        say(f"first pass: {counts.get('solved', 0)}/27 solved, {counts.get('ambiguous', 0)} ambiguous, "
+            f"{counts.get('unknown_state', 0)} unknown; {total_corrections} corrections given over Zenoh")
+        second = {code: who.run(code, correct=False)[0] for code in ALL_CODES}
+        say(_table("second pass", second))
+        solved = sum(1 for v in second.values() if v == "solved")
+        say(f"second pass: {solved}/27 solved ({time.time() - t0:.0f} s)")
+        return 0 if solved == 27 else 4
+    finally:
+        if client is not None:
+            client.close()
+        if daemon.poll() is None:
+            daemon.send_signal(signal.SIGTERM)
+            try:
+                daemon.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                daemon.kill()
+
+
+def _table(title: str, results: dict[str, str]) -> str:
+    rows = [f"{title}:", "  start  result"]
+    rows += [f"  {code}    {result}" for code, result in results.items()]
+    return "\n".join(rows)
