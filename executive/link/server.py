@@ -100,6 +100,11 @@ class LinkServer:
         self._count("accepted" if verdict.ok else "refused")
         return verdict
 
+    def stats(self) -> dict[str, int]:
+        """How many commands were accepted, refused by the handler, invalid, or failed in the handler."""
+        with self._count_lock:
+            return dict(self.counts)
+
     def _count(self, outcome: str) -> None:
         with self._count_lock:
             self.counts[outcome] += 1

@@ -10,6 +10,8 @@ import pytest
 
 from executive.link import NoReply
 
+from link_daemon import Daemon
+
 
 def is_ref(cid, kind):
     return lambda m: m["ref"] == cid and m["kind"] == kind
@@ -89,6 +91,13 @@ def test_a_killed_daemon_disappears_from_liveliness_and_commands_then_fail_fast(
         with pytest.raises(NoReply, match="no reply on l3d/pr2/instruction"):
             c.instruction("pick up red disk", "p01", timeout=10)
         assert time.monotonic() - t0 < 10
+        # a daemon restarted on the same endpoint is found again by the same client
+        restarted = Daemon(endpoint=fresh_daemon.endpoint)
+        try:
+            assert c.wait_for_daemon(30), "the client did not reconnect to the restarted daemon"
+            assert c.instruction("pick up red disk", "p01", timeout=20)["ok"]
+        finally:
+            restarted.stop()
     finally:
         c.close()
 
