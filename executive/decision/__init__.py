@@ -7,5 +7,9 @@ feature → str | bool | int and on option texts, so it is usable without simula
 from .diagram import DECISION, VALUE, Decision, InfluenceDiagram
 from .learn import fit, learn, structure_score
 from .matching import Matcher
+from .hierarchy import HierarchicalPolicy, learn_policy
+from .subtasks import Candidate, Demonstration, Subtask, SubtaskMatcher, Suggestion, find_subtasks, histogram
 
-__all__ = ["DECISION", "VALUE", "Decision", "InfluenceDiagram", "Matcher", "fit", "learn", "structure_score"]
+__all__ = ["DECISION", "VALUE", "Candidate", "Decision", "Demonstration", "HierarchicalPolicy", "InfluenceDiagram",
+           "Matcher", "Subtask", "SubtaskMatcher", "Suggestion", "find_subtasks", "fit", "histogram", "learn",
+           "learn_policy", "structure_score"]

@@ -100,19 +100,29 @@ def abstract_window(tokens: Sequence[Token]) -> tuple[tuple[str, ...], tuple[str
 
 
 def connected(tokens: Sequence[Token]) -> bool:
-    """The steps form one piece of work: linking steps that act on a common name, every step is
-    reached from every other. Two unrelated actions that happen to follow each other are not a skill."""
+    """The steps form one piece of work: every step is linked to the others through the names it
+    acts on, where a step taken while carrying something (after `pick up A`, before `put A …`)
+    also acts on what it carries — so `move to A, pick up A, move to B` (the seed's fetch) is one
+    piece of work, while two unrelated actions that happen to follow each other are not."""
     if not tokens or not any(t.args for t in tokens):
         return False
+    held: set[str] = set()
+    links: list[set[str]] = []
+    for t in tokens:
+        links.append(set(t.args) | held)
+        if t.head[:2] == ("i", "pick up"):
+            held |= set(t.args[:1])
+        elif t.head[:2] == ("i", "put"):
+            held -= set(t.args[:1])
     reached = {0}
-    names = set(tokens[0].args)
+    names = set(links[0])
     grew = True
     while grew:
         grew = False
-        for i, t in enumerate(tokens):
-            if i not in reached and set(t.args) & names:
+        for i, l in enumerate(links):
+            if i not in reached and l & names:
                 reached.add(i)
-                names.update(t.args)
+                names |= l
                 grew = True
     return len(reached) == len(tokens)
 

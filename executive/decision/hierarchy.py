@@ -44,12 +44,13 @@ from .diagram import DECISION, InfluenceDiagram
 from .learn import learn
 from .naming import check_name, generate_name
 from .policy import Choice, Frame
-from .subtasks import Demonstration, Subtask, as_demonstrations, find_subtasks
+from .subtasks import Demonstration, Subtask, as_demonstrations, find_in_tokens
 
 FORMAT = "executive.hierarchical-policy"
 PART_FORMAT = "executive.policy-part"
 VERSION = 1
 INSTRUCTOR_WEIGHT = 10.0
+TOP_MAX_PARENTS = 8
 
 
 def _dumps(obj: Any) -> str:
@@ -275,6 +276,19 @@ def _occurs(flat: Sequence[str], params: Sequence[str], tokens: Sequence[Sequenc
     return False
 
 
+def _expand(pattern: Sequence[str], subtasks: Mapping[str, Subtask]) -> tuple[str, ...]:
+    """A pattern with calls written out in primitive instructions (over the same parameters)."""
+    out: list[str] = []
+    for text in pattern:
+        t = tokenize(text)
+        if t.is_call and t.head[1] in subtasks:
+            st = subtasks[t.head[1]]
+            out += [substitute(x, dict(zip(st.params, t.args))) for x in st.flat]
+        else:
+            out.append(text)
+    return tuple(out)
+
+
 def _rewrite(items: list[_Item], template: Sequence[Token], st: Subtask, on_instance=None) -> list[_Item]:
     """Left to right, every window matching the template becomes one call of `st`."""
     out, i, L = [], 0, len(template)
@@ -329,12 +343,14 @@ def _owned(abstraction, instances) -> tuple[str, ...]:
 
 def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, instructor: str | None = None,
                  instructor_weight: float = INSTRUCTOR_WEIGHT, min_len: int = 2, max_len: int = 4,
-                 threshold: float = 0.1, max_parents: int = 4, identify: bool = True) -> HierarchicalPolicy:
+                 threshold: float = 0.1, max_parents: int | None = None, identify: bool = True) -> HierarchicalPolicy:
     """Learn the task's hierarchy of diagrams from demonstrations (see the module docstring).
 
     demos: lists of (state, text) ending with (final state, "done"), or Demonstration / dicts with
     `steps`, `instructor`, `weight`. A demonstration may already contain subtask calls (a
     suggestion the instructor selected): they must name a library subtask.
+    max_parents: the learner's bound; None = 4 for subtasks and up to TOP_MAX_PARENTS for the task,
+    whose choice may depend on every object the task moves (table setting's six placements).
     """
     ds: list[Demonstration] = as_demonstrations(demos)
     if not ds:
@@ -368,33 +384,33 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
         st, _d = known[name]
         if name in called or _occurs(st.flat, st.params, tokens):
             need(name)
-    by_flat = {st.flat: n for n, (st, _d) in known.items()}
-    new_patterns: list[tuple[tuple[str, ...], tuple[str, ...]]] = []
-    if identify:
-        for c in find_subtasks(ds, min_len, max_len, threshold):
-            if c.pattern in by_flat:
-                need(by_flat[c.pattern])
-            else:
-                new_patterns.append((c.pattern, c.params))
-
-    order = sorted([(len(st.flat), 0, n, st.flat, st.params) for n, (st, _d) in use.items()] +
-                   [(len(p), 1, "", p, ps) for p, ps in new_patterns])
+    # known subtasks first, shortest first: reuse is decided before anything new is looked for
     taken = set(known) | {task}
     done_subtasks: list[Subtask] = []
     subtasks: dict[str, Subtask] = {}
     diagrams: dict[str, InfluenceDiagram] = {}
-    for _len, is_new, name, flat, params in order:
-        if not is_new:
-            st, d = use[name]
-            subtasks[name], diagrams[name] = st, d
-            template = [tokenize(t) for t in st.template]
-            seqs = [_rewrite(seq, template, st) for seq in seqs]
-            done_subtasks.append(st)
-            continue
+    for name in sorted(use, key=lambda n: (len(use[n][0].flat), n)):
+        st, d = use[name]
+        subtasks[name], diagrams[name] = st, d
+        seqs = [_rewrite(seq, [tokenize(t) for t in st.template], st) for seq in seqs]
+        done_subtasks.append(st)
+    by_flat = {st.flat: n for n, (st, _d) in known.items()}
+    new_patterns: list[tuple[tuple[str, ...], tuple[str, ...]]] = []
+    if identify:
+        found = find_in_tokens([[it.token for it in seq] for seq in seqs], min_len, max_len, threshold,
+                               {n: len(st.flat) for n, st in subtasks.items()})
+        for c in sorted(found, key=lambda c: (c.length, c.pattern)):
+            flat = _expand(c.pattern, subtasks)
+            if flat in by_flat and by_flat[flat] in use:
+                continue
+            new_patterns.append((c.pattern, c.params))
+
+    for pattern, params in new_patterns:
+        flat = _expand(pattern, subtasks)
         # its template: the flat pattern rewritten with the shorter subtasks
-        tmpl_items = [_Item({}, tokenize(t)) for t in flat]
+        tmpl_items = [_Item({}, tokenize(t)) for t in pattern]
         for shorter in done_subtasks:
-            if len(shorter.flat) < len(flat):
+            if len(shorter.flat) < len(flat) and shorter.name not in use:
                 tmpl_items = _rewrite(tmpl_items, [tokenize(t) for t in shorter.template], shorter)
         template = tuple(it.token.text for it in tmpl_items)
         name = generate_name(flat, taken)
@@ -423,7 +439,8 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
         hidden = _choose_hidden(rows, callee_owned)
         st = replace(st, hidden=hidden)
         rows = [({f: v for f, v in s.items() if f not in hidden}, o, w) for s, o, w in rows]
-        diagrams[name] = learn(rows, features=sorted({f for s, _o, _w in rows for f in s}), max_parents=max_parents)
+        diagrams[name] = learn(rows, features=sorted({f for s, _o, _w in rows for f in s}),
+                               max_parents=4 if max_parents is None else max_parents)
         subtasks[name] = st
         done_subtasks.append(st)
 
@@ -439,7 +456,8 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     hidden_top = _choose_hidden(top_rows, owned_top)
     rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
     feats = sorted({f for s, _o, _w in rows for f in s})
-    diagrams[task] = learn(rows, features=feats, max_parents=max_parents)
+    top_parents = min(max(len(feats), 1), TOP_MAX_PARENTS) if max_parents is None else max_parents
+    diagrams[task] = learn(rows, features=feats, max_parents=top_parents)
     used = _reachable(task, diagrams, subtasks)
     return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
                               {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor)

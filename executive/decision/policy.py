@@ -70,3 +70,15 @@ class FlatPolicy:
         frame = stack[-1]
         self.diagrams[frame.diagram] = self.diagrams[frame.diagram].update(state, new_text, wrong_option=wrong_text)
         return [frame.diagram]
+
+
+def policy_from_json(text: str, task: str | None = None):
+    """A stored policy of either kind: a hierarchical bundle or a single (flat) diagram."""
+    import json
+    kind = json.loads(text).get("format")
+    if kind == "executive.hierarchical-policy":
+        from executive.decision.hierarchy import HierarchicalPolicy
+        return HierarchicalPolicy.from_json(text)
+    if task is None:
+        raise ValueError("a flat diagram needs the task name")
+    return FlatPolicy(task, InfluenceDiagram.from_json(text))

@@ -100,15 +100,31 @@ def _token_lists(demos: Sequence[Demonstration]) -> list[list[Token]]:
     return [[tokenize(text) for _s, text in d.actions] for d in demos]
 
 
-def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int]) -> tuple[dict, dict]:
-    """C[pattern] and every occurrence (demonstration, start) of each connected pattern."""
+def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int],
+                  sizes: Mapping[str, int] | None = None) -> tuple[dict, dict]:
+    """C[pattern] and every occurrence (demonstration, start) of each connected pattern.
+
+    A window's length is counted in primitive instructions: a call of a known subtask counts as
+    the instructions it stands for (`sizes`), so rewriting with known subtasks never lets a
+    window grow beyond what Algorithm 4.3 would have looked at.
+    """
+    lengths = sorted(set(lengths))
+    lo, hi = lengths[0], lengths[-1]
+    sizes = sizes or {}
     counts: dict[tuple[str, ...], int] = defaultdict(int)
     where: dict[tuple[str, ...], list[tuple[int, int]]] = defaultdict(list)
     params: dict[tuple[str, ...], tuple[str, ...]] = {}
-    for l in lengths:
-        for di, toks in enumerate(tokens):
-            for start in range(len(toks) - l + 1):
-                window = toks[start:start + l]
+    for di, toks in enumerate(tokens):
+        width = [sizes.get(t.head[1], 1) if t.is_call else 1 for t in toks]
+        for start in range(len(toks)):
+            total = 0
+            for end in range(start, len(toks)):
+                total += width[end]
+                if total > hi:
+                    break
+                if end == start or total < lo:
+                    continue
+                window = toks[start:end + 1]
                 if not connected(window):
                     continue
                 pattern, values = abstract_window(window)
@@ -119,12 +135,14 @@ def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int]) -> 
 
 
 def _relation(span: tuple[int, int], inst: tuple[int, int]) -> str:
-    """disjoint | inside | crosses, of instance [a, b) against span [s, e)."""
+    """disjoint | inside | contains | crosses, of instance [a, b) against span [s, e)."""
     (s, e), (a, b) = span, inst
     if b <= s or a >= e:
         return "disjoint"
     if s <= a and b <= e:
         return "inside"
+    if a <= s and e <= b:
+        return "contains"
     return "crosses"
 
 
@@ -145,10 +163,15 @@ def find_subtasks(demos: Iterable[Any], min_len: int = 2, max_len: int = 4,
     """
     if not 2 <= min_len <= max_len:
         raise ValueError("window lengths need 2 <= min_len <= max_len")
-    ds = as_demonstrations(demos)
-    tokens = _token_lists(ds)
+    return find_in_tokens(_token_lists(as_demonstrations(demos)), min_len, max_len, threshold)
+
+
+def find_in_tokens(tokens: Sequence[Sequence[Token]], min_len: int = 2, max_len: int = 4,
+                   threshold: float = 0.1, sizes: Mapping[str, int] | None = None) -> list[Candidate]:
+    """find_subtasks on sequences already tokenized (and possibly rewritten with known subtasks,
+    whose primitive lengths `sizes` gives). N counts actions as instructed: a call is one."""
     n = sum(len(t) for t in tokens)
-    counts, info = count_windows(tokens, range(min_len, max_len + 1))
+    counts, info = count_windows(tokens, range(min_len, max_len + 1), sizes)
     where, params = info["where"], info["params"]
     bar = threshold * n
     pool = {p for p, c in counts.items() if c > bar}
