@@ -4,8 +4,10 @@ Algorithm 4.3 slides windows of 2 to 4 instructions over every demonstration and
 action series together with its feature pattern (which roles repeat: `move to A, pick up A,
 move to B, put A on B`). A series counted more than `threshold` × N times (N: instructions in
 all demonstrations) is a candidate. Only *connected* series count: every step after the first
-acts on something an earlier step acted on, so two unrelated actions that happen to follow each
-other are not a skill.
+is linked to the others through what it acts on or carries (abstraction.connected), so two
+unrelated actions that happen to follow each other are not a skill. Window lengths count
+primitive instructions (a call of a known subtask counts as its length); N counts actions as
+instructed (a call is one).
 
 Sliding windows overlap, so every real skill comes with shifted copies (`pick up A, move to B,
 put A on B, move to C`) that are counted almost as often. Overlaps are resolved like this:
@@ -13,8 +15,9 @@ put A on B, move to C`) that are counted almost as often. Overlaps are resolved 
 1. **Primary subtasks, by coverage.** Repeatedly take the candidate whose non-overlapping
    instances cover the most instructions (ties: longer, then by text). Its instances become
    spans. Every other candidate keeps only the instances that do not *cross* a chosen span
-   (partially overlap it); of those, the ones outside all spans are its standalone instances,
-   and it must still have more than threshold × N of them to be chosen next. A shifted copy
+   (overlap it partially); an instance that contains a span is fine (a longer subtask built
+   over a shorter one) and so is one outside all spans: those are its standalone instances, and
+   it must still have more than threshold × N of them to be chosen next. A shifted copy
    crosses every instance of the real skill and drops out; the real skill tiles the
    demonstrations, which is why it covers most.
 2. **Shared sub-series.** A candidate whose instances lie inside the spans of two or more
