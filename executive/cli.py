@@ -34,7 +34,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_name(argv: list[str]) -> str | None:
+    """The subcommand, found before anything heavy is imported (global options take one value)."""
+    it = iter(argv)
+    for token in it:
+        if token in ("--library", "--seed"):
+            next(it, None)
+        elif not token.startswith("-"):
+            return token
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if _command_name(argv) == "run":
+        # Block SIGTERM/SIGINT before any thread exists (numpy's BLAS pool, Zenoh's runtime): every
+        # thread inherits the mask, so the daemon's loop takes them synchronously and never misses one
+        # (see executive/link/shutdown.py).
+        import signal
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM, signal.SIGINT})
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -25,8 +25,11 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from executive.link import ShutdownSignals
     from executive.session.daemon import Daemon
 
+    # first, before Zenoh starts threads: SIGTERM/SIGINT are then taken synchronously by the loop
+    signals = ShutdownSignals()
     if args.speed < 0:
         raise InputError("--speed must be >= 0 (0 = as fast as possible)")
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, stream=sys.stderr,
@@ -43,13 +46,12 @@ def run(args) -> int:
     except (LinkError, ScenarioError) as exc:
         library.close()
         raise InputError(str(exc)) from exc
-    daemon.install_signal_handlers()
     where = ", ".join(args.listen or ["tcp/127.0.0.1:7447"]) if not args.zenoh_config else args.zenoh_config
     if not args.quiet:
         print(f"executive: serving {scenario.name} as l3d/{args.robot} on {where}; library {library.path}",
               file=sys.stderr, flush=True)
     try:
-        daemon.serve()
+        daemon.serve(signals)
     finally:
         daemon.close()
     if not args.quiet:

@@ -12,7 +12,6 @@ from __future__ import annotations
 import itertools
 import logging
 import queue
-import signal
 import threading
 import time
 from dataclasses import dataclass, field
@@ -341,10 +340,10 @@ class Daemon:
         ahead = (self.world.sim_time - self._pace_sim) / self.speed - (time.perf_counter() - self._pace_wall)
         return max(0.0, min(ahead, 0.5))
 
-    def serve(self) -> None:
-        """Run until SIGINT/SIGTERM or `stop()`."""
+    def serve(self, signals=None) -> None:
+        """Run until `stop()` or, with `signals` (a link.ShutdownSignals), SIGINT/SIGTERM."""
         moved = False
-        while not self._stop.is_set():
+        while not self._stop.is_set() and not (signals is not None and signals.pending()):
             try:
                 slot = self.commands.get(timeout=self._pace(moved))
             except queue.Empty:
@@ -379,6 +378,3 @@ class Daemon:
         self.world.close()
         self.library.close()
 
-    def install_signal_handlers(self) -> None:
-        signal.signal(signal.SIGINT, self.stop)
-        signal.signal(signal.SIGTERM, self.stop)
