@@ -127,6 +127,7 @@ class HierarchicalPolicy:
         every binding. Any option is accepted at any level (a primitive where the options were
         calls becomes a new option there); a call must name a known subtask with its arity.
         """
+        stack = self._deciding_stack(state, stack, wrong_text)
         frame = stack[-1]
         binding = frame.bound
         new_text = new_text.strip()
@@ -141,6 +142,29 @@ class HierarchicalPolicy:
             wrong = None
         self.diagrams[frame.diagram] = d.update(self.view(frame.diagram, state, binding), new, wrong_option=wrong)
         return [frame.diagram]
+
+    def _deciding_stack(self, state: Mapping[str, Any], stack: Sequence[Frame], wrong_text: str | None) -> list[Frame]:
+        """The stack whose top frame chose `wrong_text` at `state`: a caller that recorded the stack
+        before the Decide node pushed the subtask's frame still gets the subtask corrected."""
+        stack = list(stack)
+        if not wrong_text:
+            return stack
+        walk = list(stack)
+        for _ in range(16):
+            c = self.decide(state, walk)
+            if c.kind != "choice" or c.action in ("instruction", "finish"):
+                break
+            if c.action == "call":
+                if c.text == wrong_text:
+                    break
+                walk.append(self.frame_for_call(c.text, walk))
+            elif c.action == "return":
+                if len(walk) == 1:
+                    break
+                walk.pop()
+        else:
+            return stack
+        return walk if c.kind == "choice" and c.text == wrong_text.strip() else stack
 
     # -- operator actions ---------------------------------------------------------------------
     def rename(self, old: str, new: str) -> None:

@@ -140,3 +140,12 @@ def test_per_instructor_weighting_follows_that_instructors_order():
     assert first(shared) == "move to cup 1"
     assert first(bea) == "move to cup 3" and bea.instructor == "bea"
     assert w.goal_reached(w.run_policy(bea, start)["state"], goal_b)
+
+
+def test_replacing_a_step_corrects_the_subtask_that_chose_it_even_given_the_callers_stack(kitchen):
+    p = HierarchicalPolicy.from_json(kitchen.to_json())
+    s = w.initial_state(w.KITCHEN_START)
+    # the robot chose `move to cup 1` inside fetch_put(cup 1, sink) → fetch(cup 1, sink); the
+    # execution recorded the stack it started the tick with: just the task's frame
+    assert p.correct(s, [p.root()], "move to sink", "move to cup 1") == ["fetch"]
+    assert p.decide(s, [p.root(), p.frame_for_call("fetch(cup 2, sink)")]).text == "move to sink"
