@@ -35,7 +35,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-import numpy as np
 
 from . import io
 from .abstraction import (CALL_RE, DONE, Token, abstract_text, build_abstraction, render, substitute, tokenize,
