@@ -19,6 +19,7 @@ import queue
 import shlex
 import socket
 import subprocess
+import tempfile
 import sys
 import threading
 import time
@@ -155,6 +156,10 @@ def bench_link(n: int, warmup: int) -> tuple[np.ndarray, np.ndarray]:
 # demonstration, and send instructions that are always valid in its world, timing send -> `ack`
 # feedback with the command's id; then time `interrupt pause` -> the `state` message with mode
 # "paused". Return arrays of milliseconds, or None while not implemented.
+DEFAULT_DAEMON = (f"{sys.executable} -m executive --library {tempfile.mkdtemp(prefix='bench-link-')}"
+                  " run hanoi --listen {endpoint} --speed 0 --quiet")
+
+
 def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | None:
     if not command:
         return None
@@ -183,7 +188,34 @@ def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | N
 
 
 def bench_daemon_interrupt(command: str | None, n: int) -> np.ndarray | None:
-    return None  # HOOK(daemon): pause during a running put -> state {mode: paused}, motion stopped
+    """pause sent while a move is in motion -> the `state` message with mode paused and nothing running."""
+    if not command:
+        return None
+    ep = free_endpoint()
+    proc = subprocess.Popen(shlex.split(command.format(endpoint=ep).replace("--speed 0", "--speed 1")))
+    client = LinkClient("pr2", make_config("client", connect=ep))
+    try:
+        if not client.wait_for_daemon(60):
+            raise SystemExit(f"the daemon ({command}) never came up")
+        moves = itertools.cycle(["move to left peg", "move to right peg"])
+        fb, states = client.feedback(), client.states()
+        out = []
+        for _ in range(min(n, 40)):
+            verdict = client.instruction(next(moves), "bench")
+            cid = verdict["id"]
+            fb.wait(lambda m: m["ref"] == cid and m["kind"] == "progress", 10)
+            states.drain()
+            t0 = time.perf_counter()
+            assert client.interrupt("pause")["ok"]
+            states.wait(lambda m: m["mode"] == "paused" and m["running"] is None, 10)
+            out.append((time.perf_counter() - t0) * 1e3)
+            assert client.interrupt("resume")["ok"]
+            fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)
+        return np.array(out)
+    finally:
+        client.close()
+        proc.terminate()
+        proc.wait(60)
 
 
 # ---- report -----------------------------------------------------------------------------------------
@@ -198,7 +230,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=2000, help="round trips per row (default 2000)")
     ap.add_argument("--warmup", type=int, default=200)
-    ap.add_argument("--daemon", metavar="CMD", help="daemon command line with {endpoint}, for the daemon rows")
+    ap.add_argument("--daemon", metavar="CMD", default=DEFAULT_DAEMON,
+                    help="daemon command line with {endpoint}, for the daemon rows (default: the real `executive run`"
+                         " on a temporary library; '' to skip)")
     ap.add_argument("--serve", choices=["raw", "link"], help=argparse.SUPPRESS)
     ap.add_argument("--listen", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -212,15 +246,17 @@ def main(argv: list[str] | None = None) -> int:
     verdicts, acks = bench_link(args.n, args.warmup)
     daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
+    halt_floor = None
     floor = float(np.median(raw))
     print(f"Zenoh link latency on loopback ({os.cpu_count()} cores, zenoh-python, peer mode, two processes)")
     print(f"{'path':<44} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}")
     print(row("raw zenoh query -> reply (bare queryable)", raw, floor))
     print(row("LinkServer request -> verdict", verdicts, floor))
     print(row("LinkServer instruction -> ack (toy worker)", acks, floor))
-    print(row("daemon instruction -> ack", daemon_ack, floor, "HOOK: --daemon CMD"))
-    print(row("daemon interrupt -> halt (state paused)", daemon_halt, floor, "HOOK: bench_daemon_interrupt"))
-    print("ratio = median / raw median; target: daemon instruction->ack < 2 ms median and <= 3x raw")
+    print(row("daemon instruction -> ack", daemon_ack, floor, "--daemon CMD"))
+    print(row("daemon interrupt -> halt (state paused)", daemon_halt, floor, "--daemon CMD"))
+    print("ratio = median / raw median; target: daemon instruction->ack < 2 ms median and <= 3x raw;"
+          " interrupt->halt < 100 ms median")
     return 0
 
 

@@ -31,14 +31,14 @@ def run(args) -> int:
     library = open_library(args)
     try:
         try:
-            policy = load_policy(library, task)
+            policy = load_policy(library, task, instructor=args.instructor)
         except NothingToLearn as exc:
             raise InputError(str(exc)) from exc
         world = make_world(scenario, args, initial=initial)
         try:
             session = ExecutionSession(world, policy, library, task=task, scenario=scenario.name,
                                        instructor=args.instructor, max_steps=args.max_steps,
-                                       on_diagram_update=saver(library),
+                                       on_diagram_update=saver(library, task, policy, args.instructor),
                                        meta={"initial": initial, "seed": args.seed})
             session.start()
             session.run()

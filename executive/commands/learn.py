@@ -25,8 +25,13 @@ def run(args) -> int:
     if args.json:
         emit(report.to_json())
     else:
-        d = report.diagram
+        d, p = report.diagram, report.policy
         print(f"learned {args.task} v{report.version} from {report.demonstrations} demonstrations"
-              f" ({report.rows} rows, {report.corrections} corrections): decision parents "
-              f"{{{', '.join(d.decision_parents)}}}, {len(d.options)} options")
+              f" ({report.rows} steps, {report.corrections} corrections replayed)")
+        for st in p.subtasks.values():
+            print(f"  subtask {st.signature}: {' → '.join(st.template) if hasattr(st, 'template') else ''}")
+        print(f"  {args.task}: decides on {{{', '.join(d.decision_parents)}}} among {len(d.options)} options"
+              + (f"; hidden at this level: {', '.join(p.hidden)}" if p.hidden else ""))
+        if report.instructors:
+            print(f"  per-instructor policies: {', '.join(f'{k} v{v}' for k, v in report.instructors.items())}")
     return 0

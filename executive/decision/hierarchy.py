@@ -101,6 +101,11 @@ class HierarchicalPolicy:
             action = "instruction"
         return Choice("choice", action, text, (text,), frame.diagram, utilities)
 
+    def choices(self, stack: Sequence[Frame]) -> list[str]:
+        """Every option the deciding diagram knows, bound to the frame (what a help request offers)."""
+        frame = stack[-1]
+        return [substitute(o, frame.bound) for o in self.diagrams[frame.diagram].options]
+
     def parse_call(self, call_text: str) -> tuple[Subtask, tuple[str, ...]]:
         m = CALL_RE.match(call_text)
         if not m:

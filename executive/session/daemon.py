@@ -226,7 +226,7 @@ class Daemon:
             return Verdict.reject("an autonomous run is in progress; stop it first")
         task = req.task or self.scenario.name
         try:
-            policy = load_policy(self.library, task)
+            policy = load_policy(self.library, task, instructor=req.instructor)
         except NothingToLearn as exc:
             return Verdict.reject(str(exc))
         try:
@@ -239,7 +239,7 @@ class Daemon:
         self.run = ExecutionSession(self.world, policy, self.library, task=task, scenario=self.scenario.name,
                                     instructor=req.instructor, max_steps=req.max_steps or 200, wait_for_help=True,
                                     notify=lambda kind, text, data: self.feedback(kind, ref, text, data),
-                                    on_diagram_update=saver(self.library), slices_per_tick=1,
+                                    on_diagram_update=saver(self.library, task, policy, req.instructor), slices_per_tick=1,
                                     meta={"source": "zenoh", "initial": req.initial, "seed": self.seed})
         self.run.start()
         self.feedback("ack", ref, f"autonomous run of {task} started", {"record": self.run.record_id, "task": task})

@@ -21,6 +21,7 @@ from executive.hw.perception import perceive, true_placement
 from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, parse_option
 from executive.memory import Library
+from executive.session.learning import frames_to_json
 from executive.vocabulary import Step
 
 Notify = Callable[[str, str, dict], None]  # (feedback kind, text, data)
@@ -172,7 +173,8 @@ class ExecutionSession:
         if self.waiting:
             state, stack = self._help_state or {}, self._help_stack or list(self.decide.stack)
             changed = self.policy.correct(state, stack, text, None)
-            self._event("correction", {"text": text, "instructor": instructor, "answers": "help", "state": state})
+            self._event("correction", {"text": text, "instructor": instructor, "answers": "help", "state": state,
+                                       "stack": frames_to_json(stack)})
             self.decide.give_answer(text)
         else:
             last = self.runner.outcome()
@@ -197,7 +199,8 @@ class ExecutionSession:
             self.decide.stack = list(base.stack)
             self.decide.bb.finished = False
             changed = self.policy.correct(base.state, base.stack, text, wrong)
-            self._event("correction", {"text": text, "instructor": instructor, "replaces": wrong, "state": base.state})
+            self._event("correction", {"text": text, "instructor": instructor, "replaces": wrong, "state": base.state,
+                                       "stack": frames_to_json(base.stack)})
             self.decide.give_answer(text)
             self.runner.root.stop(Status.INVALID)
         if self.result.outcome == "needs_help":

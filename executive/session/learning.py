@@ -1,20 +1,21 @@
-"""From the library's records to diagrams and back: what `learn`, `execute` and the daemon share.
+"""From the library's records to policies and back: what `learn`, `execute` and the daemon share.
 
-Rows are (state before, option) pairs: every executed step of every complete demonstration
-(refused and undone steps are not evidence), the terminal `done`, and every correction made
-during autonomous runs (Algorithm 4.1's new data, kept so a relearn does not forget it).
+A task's policy is hierarchical (seed 4.1.2): subtasks found in its demonstrations (and reused
+from other tasks in the library) each get a parametrised diagram, and the task's diagram chooses
+among primitive instructions, subtask calls and `done`. Evidence is every executed step of every
+complete demonstration (refused and undone steps are not evidence) plus the terminal `done`;
+corrections made during autonomous runs are replayed through Algorithm 4.1 after learning, so a
+relearn never forgets them. Besides the shared policy, each instructor gets one in which their
+own demonstrations weigh heavily (seed 6.4.3).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from executive.decision import InfluenceDiagram, learn
-from executive.decision.policy import FlatPolicy
+from executive.decision import HierarchicalPolicy, learn_policy
+from executive.decision.policy import Frame, policy_from_json
 from executive.memory import Library
-
-#: a correction counts as much as this many demonstrated rows at its state
-CORRECTION_WEIGHT = 1.0
 
 
 class NothingToLearn(ValueError):
@@ -28,58 +29,136 @@ class LearnReport:
     demonstrations: int
     corrections: int
     rows: int
-    diagram: InfluenceDiagram
+    policy: HierarchicalPolicy
+    instructors: dict[str, int] = field(default_factory=dict)  # instructor → version of their policy
+
+    @property
+    def diagram(self):
+        return self.policy.diagrams[self.policy.task]
 
     def to_json(self) -> dict:
         d = self.diagram
         return {"task": self.task, "version": self.version, "demonstrations": self.demonstrations,
                 "corrections": self.corrections, "rows": self.rows, "features": list(d.features),
-                "decision_parents": list(d.decision_parents), "options": len(d.options)}
+                "decision_parents": list(d.decision_parents), "options": len(d.options),
+                "subtasks": sorted(s.signature for s in self.policy.subtasks.values()),
+                "hidden": list(self.policy.hidden), "instructors": self.instructors}
 
 
-def demonstration_rows(library: Library, task: str) -> tuple[list[tuple[dict, str]], int]:
-    rows: list[tuple[dict, str]] = []
-    demos = library.demonstrations(task, complete_only=True)
-    for record in demos:
+def demonstrations(library: Library, task: str) -> list[dict]:
+    """Complete demonstrations as the learner takes them: executed (state, instruction) steps.
+
+    A step run inside a selected subtask (`parent` set) is represented by its call, once.
+    """
+    demos = []
+    for record in library.demonstrations(task, complete_only=True):
+        steps: list[tuple[dict, str]] = []
+        inside = False
         for step in record.steps:
-            if step.learnable:
-                rows.append((dict(step.state_before), step.instruction))
-    return rows, len(demos)
+            if not step.learnable:
+                continue
+            if step.parent:
+                if not (inside and steps[-1][1] == step.parent):
+                    steps.append((dict(step.state_before), step.parent))
+                inside = True
+                continue
+            inside = False
+            steps.append((dict(step.state_before), step.instruction))
+        if steps:
+            demos.append({"steps": steps, "instructor": record.instructor})
+    return demos
 
 
-def correction_rows(library: Library, task: str) -> list[tuple[dict, str, float]]:
-    rows = []
+def corrections(library: Library, task: str) -> list[dict]:
+    out = []
     for record in library.executions(task):
         for event in record.events:
             if event["kind"] == "correction" and event["data"].get("state") is not None:
-                rows.append((dict(event["data"]["state"]), event["data"]["text"], CORRECTION_WEIGHT))
-    return rows
+                out.append(event["data"])
+    return out
+
+
+def frames_from_json(frames: list[dict] | None) -> list[Frame]:
+    return [Frame(f["diagram"], tuple(tuple(b) for b in f.get("binding", ())), f.get("call")) for f in frames or []]
+
+
+def frames_to_json(stack: list[Frame]) -> list[dict]:
+    return [{"diagram": f.diagram, "binding": [list(b) for b in f.binding], "call": f.call} for f in stack]
+
+
+def _replay(policy: HierarchicalPolicy, fixes: list[dict]) -> int:
+    applied = 0
+    for fix in fixes:
+        stack = frames_from_json(fix.get("stack")) or [policy.root()]
+        if stack[0].diagram != policy.task:
+            continue
+        try:
+            policy.correct(fix["state"], stack, fix["text"], fix.get("replaces"))
+            applied += 1
+        except (KeyError, ValueError):
+            continue  # a correction naming a subtask that no longer exists
+    return applied
+
+
+def other_subtasks(library: Library, task: str) -> list[HierarchicalPolicy]:
+    """Policies of other tasks, whose subtasks a new task may reuse (life-long learning)."""
+    out = []
+    for name in library.diagram_names(kind="task"):
+        if name == task:
+            continue
+        found = library.load_diagram(name)
+        if found is None:
+            continue
+        try:
+            policy = policy_from_json(found[1], name)
+        except ValueError:
+            continue
+        if isinstance(policy, HierarchicalPolicy) and policy.subtasks:
+            out.append(policy)
+    return out
 
 
 def learn_task(library: Library, task: str) -> LearnReport:
-    rows, n_demos = demonstration_rows(library, task)
-    if not rows:
+    demos = demonstrations(library, task)
+    if not demos:
         known = ", ".join(library.tasks()) or "none"
         raise NothingToLearn(f"no complete demonstrations of task '{task}' in the library (tasks with records: {known});"
                              " record some with `executive demonstrate SCENARIO --script FILE`")
-    corrections = correction_rows(library, task)
-    weighted = [(s, o, 1.0) for s, o in rows] + corrections
-    diagram = learn(weighted)
-    version = library.save_diagram(task, diagram.to_json(), meta={
-        "format": "flat", "demonstrations": n_demos, "corrections": len(corrections), "rows": len(weighted)})
-    return LearnReport(task, version, n_demos, len(corrections), len(weighted), diagram)
+    reuse = other_subtasks(library, task) or None
+    fixes = corrections(library, task)
+    policy = learn_policy(demos, task=task, library_subtasks=reuse)
+    applied = _replay(policy, fixes)
+    meta = {"format": "hierarchical", "demonstrations": len(demos), "corrections": applied,
+            "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden)}
+    version = library.save_diagram(task, policy.to_json(), meta=meta)
+    for name, part in policy.parts().items():
+        if name in policy.subtasks:
+            library.save_diagram(name, part, kind="subtask", meta={"learned_in": task})
+    per = {}
+    for who in sorted({d["instructor"] for d in demos if d["instructor"]}):
+        own = learn_policy(demos, task=task, library_subtasks=reuse, instructor=who)
+        _replay(own, [f for f in fixes if f.get("instructor") == who])
+        per[who] = library.save_diagram(task, own.to_json(), instructor=who, meta={**meta, "instructor": who})
+    rows = sum(len(d["steps"]) for d in demos)
+    return LearnReport(task, version, len(demos), applied, rows, policy, per)
 
 
-def load_policy(library: Library, task: str, *, version: int | None = None):
-    found = library.load_diagram(task, version=version)
+def load_policy(library: Library, task: str, *, version: int | None = None, instructor: str | None = None):
+    if version is None and instructor is None:
+        # the shared policy: the newest version not tailored to one instructor
+        shared = [v["version"] for v in library.diagram_versions(task) if v["instructor"] is None]
+        version = max(shared) if shared else None
+    found = library.load_diagram(task, version=version, instructor=instructor)
     if found is None:
-        raise NothingToLearn(f"no diagram for task '{task}'; run `executive learn {task}` first")
-    _version, blob = found
-    return FlatPolicy(task, InfluenceDiagram.from_json(blob))
+        who = f" for instructor '{instructor}'" if instructor else ""
+        raise NothingToLearn(f"no diagram for task '{task}'{who}; run `executive learn {task}` first")
+    return policy_from_json(found[1], task)
 
 
-def saver(library: Library, source: str = "correction"):
-    """A callback that stores every on-line update as a new diagram version."""
-    def save(name: str, diagram) -> None:
-        library.save_diagram(name, diagram.to_json(), meta={"format": "flat", "source": source})
+def saver(library: Library, task: str, policy, instructor: str | None = None, source: str = "correction"):
+    """A callback that stores every on-line update as a new version of the task's policy."""
+    def save(_name: str, _diagram) -> None:
+        library.save_diagram(task, policy.to_json(), instructor=instructor,
+                             meta={"format": "hierarchical" if isinstance(policy, HierarchicalPolicy) else "flat",
+                                   "source": source})
     return save

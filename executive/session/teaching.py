@@ -16,6 +16,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, parse
 from executive.memory import Library
+from executive.skills.run import SkillRun
 from executive.vocabulary import Instruction, Step
 
 
@@ -94,8 +95,8 @@ class TeachingSession:
     def begin(self, text: str) -> CommandResult:
         """Start one instruction: refusals come back at once (status `refused`), else `running`.
 
-        The first tick runs in here, so the leaf's preconditions and motion planning have been
-        checked before the caller answers the instructor (the seed's error cue is immediate).
+        The preconditions are checked here, on the live world, so a bad command is refused in the
+        verdict itself (the seed's immediate error cue); planning and motion start at the next tick.
         """
         if self._current is not None:
             self.measures.instructions += 1
@@ -119,10 +120,12 @@ class TeachingSession:
         reason = self.runner.unsupported(instruction)
         if reason:
             return self._refuse(instruction.text, reason, before, started)
+        reasons = SkillRun(self.world, instruction).check()
+        if reasons:
+            return self._refuse(instruction.text, reasons[0], before, started)
         self._current = (instruction, before, started, sim0, self.world.snapshot())
-        self.runner.submit(instruction)
-        self.runner.tick()
-        return self._ended() or CommandResult(instruction.text, "running", None, None, instruction)
+        self.runner.submit(instruction)  # the next tick plans the motion and starts it
+        return CommandResult(instruction.text, "running", None, None, instruction)
 
     def poll(self) -> CommandResult | None:
         """Advance the running instruction by one tick; its result once it has ended."""

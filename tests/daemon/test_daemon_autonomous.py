@@ -10,6 +10,8 @@ import pytest
 from executive.memory import Library
 from executive.studies.hanoi_instructions import initial_for, solving_script, study_script_lines
 
+from executive.session.demo import correction_for
+
 from daemon_helpers import DaemonProcess, control, get, instruct
 
 
@@ -40,16 +42,21 @@ def test_correction_answers_help_and_next_run_needs_none(taught_library):
         assert helpmsg["kind"] == "help" and helpmsg["data"]["reason"] in ("ambiguous", "unknown_state")
         state = c.wait_state(lambda s: s["mode"] == "autonomous", 10)
         assert state["running"] is None  # waiting, nothing moves
-        cv = c.correction("move to blue disk", "p03")
+        assert helpmsg["data"]["reason"] == "ambiguous"  # LLM: the two study demonstrations disagree
+        assert sorted(helpmsg["data"]["options"]) == ["fetch_put(blue disk, left peg)", "fetch_put(green disk, right peg)"]
+        answer = correction_for(helpmsg["data"])
+        assert answer == "fetch_put(blue disk, right peg)"  # the shortest way on: LLM → LLR, on the optimal path
+        assert answer in helpmsg["data"]["choices"]
+        cv = c.correction(answer, "p03")
         assert cv["ok"], cv
         done = fb.wait(lambda m: m.get("ref") == v["id"] and m["kind"] == "done", 120)
         assert done["data"]["outcome"] == "success" and done["data"]["goal_reached"] is True
-        assert done["data"]["steps"][0] == {"instruction": "move to blue disk", "chosen_by": "instructor",
+        assert done["data"]["steps"][0] == {"instruction": "move to blue disk", "chosen_by": "subtask",
                                             "result": "success"}
         v2 = c.execute("hanoi", initial_for("LLM"))
         again = wait_done(fb, v2["id"])
         assert again["kind"] == "done" and again["data"]["outcome"] == "success"
-        assert all(s["chosen_by"] == "diagram" for s in again["data"]["steps"])
+        assert all(s["chosen_by"] != "instructor" for s in again["data"]["steps"])
     finally:
         d.close()
     lib = Library(taught_library)
