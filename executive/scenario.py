@@ -75,6 +75,9 @@ class Fixture(_Strict):
     colour: Colour = NAMED_COLOURS["wood"]
     wall: float = 0.01  # bins: wall thickness
     room: str | None = None
+    #: the direction (rad) the robot faces when it works at this fixture; also the fixture's frame for
+    #: `left of`/`right of` (its +y is "left"). The body stays axis-aligned: give `size` in world axes.
+    yaw: float = 0.0
 
     @field_validator("colour", mode="before")
     @classmethod
@@ -104,6 +107,39 @@ class MovableObject(_Strict):
     position: tuple[float, float] | None = Field(None, description="x, y on its fixture (default: the fixture's slot)")
     rank: int = 0
     mass: float = 0.2
+    #: what the object holds at the start, ingredient → amount ("8 tbsp", "2 cup", "all" is not valid here)
+    contents: dict[str, str] = Field(default_factory=dict)
+    #: whether things can be poured into it (sauce pan, bowl); an object with contents can be poured from
+    container: bool = False
+    #: whether `chop` applies to what it holds (mushrooms, shallots, chives)
+    choppable: bool = False
+    #: simulated seconds its food must spend in a hot pan to count as cooked (0: it never cooks)
+    cook_time: float = 0.0
+    #: the kind of thing it is for goals that count kinds ("plate" for plate 1 … plate 6); default:
+    #: the name without a trailing number
+    category: str | None = None
+
+    @field_validator("contents")
+    @classmethod
+    def _amounts(cls, v: dict[str, str]) -> dict[str, str]:
+        from executive.language import LanguageError, parse_amount
+        out = {}
+        for ingredient, amount in v.items():
+            try:
+                text = parse_amount(amount)
+            except LanguageError as exc:
+                raise ValueError(f"contents.{ingredient}: {exc}") from exc
+            if text == "all":
+                raise ValueError(f"contents.{ingredient}: give a measured amount, not 'all'")
+            out[ingredient] = text
+        return out
+
+    @property
+    def kind(self) -> str:
+        if self.category:
+            return self.category
+        head, _, tail = self.name.rpartition(" ")
+        return head if head and tail.isdigit() else self.name
 
     @field_validator("colour", mode="before")
     @classmethod
@@ -116,6 +152,24 @@ class MovableObject(_Strict):
         if min(v) <= 0:
             raise ValueError("every extent must be > 0 metres")
         return v
+
+
+class Room(_Strict):
+    """A named floor area (kitchen, dining room): perception reports which one the robot is in."""
+
+    name: str
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+    def contains(self, x: float, y: float) -> bool:
+        return self.x[0] <= x <= self.x[1] and self.y[0] <= y <= self.y[1]
+
+
+class Waypoint(_Strict):
+    """A point in open floor the base may pass through (and turn on) between stations."""
+
+    name: str
+    position: tuple[float, float]
 
 
 class Robot(_Strict):
@@ -134,10 +188,20 @@ class Rules(_Strict):
     max_per_fixture: int = 0
 
 
+class Settings(_Strict):
+    """Each of `fixtures` must hold exactly one object of each kind in `each` (table setting)."""
+
+    fixtures: tuple[str, ...]
+    each: tuple[str, ...]
+
+
 class Goal(_Strict):
     description: str = ""
     #: object → fixture it must end on/in
     on: dict[str, str] = Field(default_factory=dict)
+    #: a built-in recipe checked from the world's record of what happened (`hw/recipe.py`)
+    recipe: Literal["mushroom risotto"] | None = None
+    settings: Settings | None = None
 
 
 class Scenario(_Strict):
@@ -151,7 +215,12 @@ class Scenario(_Strict):
     goals: dict[str, Goal]
     default_goal: str
     #: feature groups perception exposes: objects (where each is), grippers, robot (where it is)
-    features: tuple[Literal["objects", "grippers", "robot"], ...] = ("objects", "grippers", "robot")
+    #: kitchen: container contents, food states, stove, stirring; layout: relative placements on
+    #: placemats; rooms: which room the robot is in; doors: open/closed
+    features: tuple[Literal["objects", "grippers", "robot", "kitchen", "layout", "rooms", "doors"], ...] = (
+        "objects", "grippers", "robot")
+    rooms: tuple[Room, ...] = ()
+    waypoints: tuple[Waypoint, ...] = ()
 
     @field_validator("verbs")
     @classmethod
@@ -179,7 +248,18 @@ class Scenario(_Strict):
                 raise ValueError(f"objects[{i}] ({o.name}).on: unknown fixture '{o.on}'; valid: {', '.join(sorted(fixtures))}")
         if self.default_goal not in self.goals:
             raise ValueError(f"default_goal: '{self.default_goal}' is not one of the goals: {', '.join(self.goals)}")
+        for i, o in enumerate(self.objects):
+            if o.contents and not o.container:
+                raise ValueError(f"objects[{i}] ({o.name}): an object with contents must be a container")
         for gname, goal in self.goals.items():
+            if goal.settings is not None:
+                for fix in goal.settings.fixtures:
+                    if fix not in fixtures:
+                        raise ValueError(f"goals.{gname}.settings.fixtures: unknown fixture '{fix}'; valid: {', '.join(sorted(fixtures))}")
+                kinds = {o.kind for o in self.objects}
+                for kind in goal.settings.each:
+                    if kind not in kinds:
+                        raise ValueError(f"goals.{gname}.settings.each: no object of kind '{kind}'; kinds: {', '.join(sorted(kinds))}")
             for obj, fix in goal.on.items():
                 if obj not in objects:
                     raise ValueError(f"goals.{gname}.on: unknown object '{obj}'; valid: {', '.join(objects)}")
@@ -199,6 +279,20 @@ class Scenario(_Strict):
             if o.name == name:
                 return o
         raise KeyError(name)
+
+    @property
+    def ingredients(self) -> list[str]:
+        """Every ingredient any container starts with, in file order."""
+        out: list[str] = []
+        for o in self.objects:
+            out += [i for i in o.contents if i not in out]
+        return out
+
+    def room_of(self, x: float, y: float) -> str:
+        for room in self.rooms:
+            if room.contains(x, y):
+                return room.name
+        return "between rooms" if self.rooms else "here"
 
     @property
     def object_names(self) -> list[str]:

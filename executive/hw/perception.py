@@ -7,6 +7,7 @@ skill intended. The opt-in misdetection noise is seeded so reliability tests rep
 
 from __future__ import annotations
 
+from executive.hw import kitchen
 from executive.hw.world import HOME, World
 from executive.vocabulary import GRIPPERS, State
 
@@ -46,5 +47,36 @@ def perceive(world: World) -> State:
             features[gripper] = held.obj if held else "empty"
     if "robot" in groups:
         features["robot"] = robot_location(world)
+    if "rooms" in groups:
+        bx, by, _ = world.robot.base()
+        features["robot room"] = world.scenario.room_of(bx, by)
+    if "kitchen" in groups and kitchen.active(world):
+        features.update(kitchen.features(world))
+    if "doors" in groups:
+        features.update(kitchen.door_features(world))
+    if "layout" in groups:
+        features.update(layout(world))
     features.update(world.extra.get("features", {}))
     return State(features)
+
+
+def layout(world: World) -> dict[str, str]:
+    """`bowl 1 layout` → `left of plate 1`: each setting item relative to the anchor item (the first
+    kind of the goal's settings, the plate) on the same surface, in that surface's frame; `none`
+    while it is not on a setting fixture with an anchor."""
+    settings = world.scenario.goal(world.goal_name).settings
+    if settings is None:
+        return {}
+    anchor_kind, *kinds = settings.each
+    anchors: dict[str, str] = {}
+    for name, ob in world.objects.items():
+        if ob.spec.kind == anchor_kind and world.holder_of(name) is None:
+            anchors.setdefault(world.support(name), name)
+    out = {}
+    for name, ob in world.objects.items():
+        if ob.spec.kind not in kinds:
+            continue
+        where = world.support(name)
+        anchor = anchors.get(where) if where in settings.fixtures else None
+        out[f"{name} layout"] = world.relation(name, anchor) if anchor else "none"
+    return out

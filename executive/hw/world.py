@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
+from executive.hw import kitchen
 from executive.hw.bodies import FixtureBody, ObjectBody, build_fixture, build_object
 from executive.hw.pr2 import PR2
 from executive.scenario import Scenario
@@ -85,6 +86,7 @@ class World:
         self.extra: dict = {}  # scenario-specific symbolic state (kitchens: amounts, cooking…)
         self.settle(120)
         self.sim_time = 0.0
+        kitchen.init(self)
         self._body_names = {ob.body: name for name, ob in self.objects.items()}
         self._body_names.update({fb.body: name for name, fb in self.fixtures.items()})
 
@@ -188,28 +190,63 @@ class World:
         pos = self.object_pose(obj)[0]
         return pos[2] > -1.0 and self.support(obj) == fixture
 
+    def rest_candidates(self, obj: str, fixture: str, limit: int = 8) -> list[tuple[float, float, float]]:
+        """Several free resting places on `fixture`, best first (a planner tries them in turn when the
+        arm cannot reach the first)."""
+        fb = self.fixtures[fixture]
+        ob = self.objects[obj]
+        others = [o for o in self.objects if o != obj and self.holder_of(o) is None and self._rests_on(o, fixture)]
+        spots = self._free_spots(fb, ob, others)[:limit]
+        return [self.rest_position(obj, fixture, xy=xy) for xy in spots]
+
     def _free_spot(self, fb: FixtureBody, ob: ObjectBody, others: list[str]) -> tuple[float, float]:
+        spots = self._free_spots(fb, ob, others)
+        if spots:
+            return spots[0]
+        return self._all_spots(fb, ob)[0] if self._all_spots(fb, ob) else fb.spec.position
+
+    def _all_spots(self, fb: FixtureBody, ob: ObjectBody) -> list[tuple[float, float]]:
+        return self._free_spots(fb, ob, [], free_only=False)
+
+    def _free_spots(self, fb: FixtureBody, ob: ObjectBody, others: list[str], *,
+                    free_only: bool = True) -> list[tuple[float, float]]:
         cx, cy = fb.spec.position
         if fb.spec.kind == "peg":
-            return (cx, cy)
+            return [(cx, cy)]
         # candidate spots on a grid inside the fixture, nearest the robot's reach first
         fx, fy = ob.footprint
         inner_x = fb.half_x - (fb.spec.wall if fb.spec.kind == "bin" else 0.0) - fx / 2 - 0.005
         inner_y = fb.half_y - (fb.spec.wall if fb.spec.kind == "bin" else 0.0) - fy / 2 - 0.005
-        pitch = max(fx, fy) + 0.015
+        # bins: slots a box apart; open surfaces: a fine grid, so an object can go right beside another
+        pitch = max(fx, fy) + 0.015 if fb.spec.kind == "bin" else 0.025
         nx = max(1, int(2 * max(inner_x, 0) / pitch) + 1)
         ny = max(1, int(2 * max(inner_y, 0) / pitch) + 1)
         xs = np.linspace(cx - inner_x, cx + inner_x, nx) if nx > 1 else np.array([cx])
         ys = np.linspace(cy - inner_y, cy + inner_y, ny) if ny > 1 else np.array([cy])
-        bx, by, _ = self.robot.base()
+        bx, by, byaw = self.robot.base()
+        rx, ry = bx + 0.55 * math.cos(byaw), by + 0.55 * math.sin(byaw)
         spots = sorted(((float(x), float(y)) for x in xs for y in ys),
-                       key=lambda s: (round(math.hypot(s[0] - bx - 0.55, s[1] - by), 6), s))
+                       key=lambda s: (round(math.hypot(s[0] - rx, s[1] - ry), 6), s))
         if fb.spec.kind == "bin":
             spots = sorted(spots, key=lambda s: (round(math.hypot(s[0] - cx, s[1] - cy), 6), s))
-        for spot in spots:
-            if all(self._clear(spot, ob, o) for o in others):
-                return spot
-        return spots[0] if spots else (cx, cy)
+        children = [f for f in self.fixtures.values() if f.spec.on == fb.name]
+        if fb.spec.kind not in ("bin", "peg"):
+            # within the arms' reach from where the robot stands first, so that it can also come back
+            # for the object later (a spot deep on a stove would put the base inside the stove)
+            def reachable(sp: tuple[float, float]) -> bool:
+                dx, dy = sp[0] - bx, sp[1] - by
+                fwd = dx * math.cos(byaw) + dy * math.sin(byaw)
+                return fwd <= 0.72 and abs(-dx * math.sin(byaw) + dy * math.cos(byaw)) <= 0.25
+            spots = sorted(spots, key=lambda sp: not reachable(sp))
+        placed = [(self.object_pose(o)[0][:2], max(self.objects[o].footprint)) for o in others]
+        mine = max(ob.footprint)
+        # room for the open fingers beside an object on an open surface (a bin's slots are snug)
+        gap = 0.01 if fb.spec.kind == "bin" else 0.035
+        if not free_only:
+            return spots
+        return [spot for spot in spots
+                if all(abs(xy[0] - spot[0]) >= (mine + m) / 2 + gap or abs(xy[1] - spot[1]) >= (mine + m) / 2 + gap
+                       for xy, m in placed) and not any(_overlaps(spot, ob.footprint, c, 0.05) for c in children)]
 
     def _clear(self, spot: tuple[float, float], ob: ObjectBody, other: str) -> bool:
         opos = self.object_pose(other)[0]
@@ -217,17 +254,103 @@ class World:
         return abs(opos[0] - spot[0]) >= need or abs(opos[1] - spot[1]) >= need
 
     def station(self, name: str) -> tuple[float, float, float]:
-        """The base pose from which the robot works on feature `name` (it faces +x, standing off)."""
+        """The base pose from which the robot works on feature `name`.
+
+        It faces the fixture's `yaw` (an object: the yaw of the fixture it rests on) and stands
+        `standoff` behind the work point: an object's centre, a small fixture's centre, or a point
+        0.12 m inside the near edge of a deep one (a table, a counter, a refrigerator).
+        """
         if name == HOME:
             return tuple(self.scenario.robot.home)  # type: ignore[return-value]
+        standoff = self.scenario.robot.standoff
         if name in self.objects:
             arm = self.holder_of(name)
             if arm is not None:
                 return self.robot.base()
             x, y = self.object_pose(name)[0][:2]
+            support = self.fixtures.get(self.support(name))
+            yaw = support.spec.yaw if support is not None else 0.0
         else:
-            x, y = self.fixtures[name].spec.position
-        return (float(x - self.scenario.robot.standoff), float(y), 0.0)
+            fb = self.fixtures[name]
+            yaw = fb.spec.yaw
+            x, y = fb.spec.position
+            c, s = math.cos(yaw), math.sin(yaw)
+            depth = abs(c) * fb.half_x + abs(s) * fb.half_y
+            inset = max(depth - 0.12, 0.0)
+            x, y = x - inset * c, y - inset * s
+        return (float(x - standoff * math.cos(yaw)), float(y - standoff * math.sin(yaw)), float(yaw))
+
+    def in_reach(self, name: str) -> bool:
+        """Whether `name` lies in the arms' top-down work zone from where the base stands now."""
+        if name in self.objects:
+            if self.holder_of(name) is not None:
+                return True
+            x, y = self.object_pose(name)[0][:2]
+        elif name in self.fixtures:
+            bx, by, yaw = self.robot.base()
+            for reach in (0.55, 0.65):  # the arms work on a big fixture where it lies in front of them
+                if self.fixtures[name].contains_xy(bx + reach * math.cos(yaw), by + reach * math.sin(yaw), 0.04):
+                    return True
+            sx, sy, syaw = self.station(name)
+            standoff = self.scenario.robot.standoff
+            x, y = sx + standoff * math.cos(syaw), sy + standoff * math.sin(syaw)
+        else:
+            return False
+        bx, by, yaw = self.robot.base()
+        dx, dy = x - bx, y - by
+        fwd = dx * math.cos(yaw) + dy * math.sin(yaw)
+        side = -dx * math.sin(yaw) + dy * math.cos(yaw)
+        return 0.45 <= fwd <= 0.78 and abs(side) <= 0.25
+
+    def frame_yaw(self, fixture: str) -> float:
+        fb = self.fixtures.get(fixture)
+        return fb.spec.yaw if fb is not None else 0.0
+
+    def beside_position(self, obj: str, ref: str, side: str, gap: float = 0.02) -> tuple[float, float, float]:
+        """Where `obj` rests `side` ('left of' / 'right of') `ref`, on `ref`'s surface, in that surface's
+        frame (its +y is left). Raises ValueError when it would leave the surface or touch something."""
+        support = self.support(ref)
+        fb = self.fixtures[support]
+        yaw = fb.spec.yaw
+        rpos = self.object_pose(ref)[0]
+        # half widths along the frame's y axis (objects stand axis-aligned in the world)
+        ly = (-math.sin(yaw), math.cos(yaw))
+
+        def half_along(o: str) -> float:
+            fx, fy = self.objects[o].footprint
+            return abs(ly[0]) * fx / 2 + abs(ly[1]) * fy / 2
+
+        sign = 1.0 if side == "left of" else -1.0
+        d = half_along(ref) + half_along(obj) + gap
+        x, y = rpos[0] + sign * d * ly[0], rpos[1] + sign * d * ly[1]
+        ox, oy = self.objects[obj].footprint
+        if abs(x - fb.spec.position[0]) + ox / 2 > fb.half_x + 1e-6 or \
+                abs(y - fb.spec.position[1]) + oy / 2 > fb.half_y + 1e-6:
+            raise ValueError(f"there is no room {side} {ref} on {support}")
+        for other in self.objects:
+            if other in (obj, ref) or self.holder_of(other) is not None or self.support(other) != support:
+                continue
+            opos = self.object_pose(other)[0]
+            px, py = self.objects[other].footprint
+            if abs(opos[0] - x) < (ox + px) / 2 + 0.005 and abs(opos[1] - y) < (oy + py) / 2 + 0.005:
+                raise ValueError(f"the place {side} {ref} on {support} is taken by {other}")
+        z = fb.top + self.objects[obj].height / 2 + 1e-4
+        return (float(x), float(y), float(z))
+
+    def relation(self, obj: str, ref: str) -> str:
+        """How `obj` lies relative to `ref` in the frame of the surface under `ref`."""
+        support = self.support(ref)
+        yaw = self.frame_yaw(support)
+        a, b = self.object_pose(obj)[0], self.object_pose(ref)[0]
+        dx, dy = a[0] - b[0], a[1] - b[1]
+        fwd = dx * math.cos(yaw) + dy * math.sin(yaw)
+        left = -dx * math.sin(yaw) + dy * math.cos(yaw)
+        fx, fy = self.objects[ref].footprint
+        if abs(fwd) < fx / 2 and abs(left) < fy / 2 and a[2] > b[2]:
+            return f"on {ref}"
+        if abs(left) >= abs(fwd):
+            return f"{'left of' if left > 0 else 'right of'} {ref}"
+        return f"{'behind' if fwd > 0 else 'in front of'} {ref}"
 
     def obstacle_bodies(self, exclude: set[str] = frozenset()) -> list[int]:
         bodies = [fb.body for n, fb in self.fixtures.items() if n not in exclude]
@@ -291,9 +414,16 @@ class World:
 
     # -- goal ---------------------------------------------------------------------------------------
     def goal_unmet(self) -> list[str]:
-        """The goal's requirements that do not hold in the physical world (empty = goal reached)."""
+        """The goal's requirements that do not hold (empty = goal reached): placements in the
+        physical world, place settings, and a recipe judged from the record of what happened."""
         goal = self.scenario.goal(self.goal_name)
-        unmet = [f"{obj} is on {self.support(obj)}, not {fix}" for obj, fix in goal.on.items()
+        unmet = []
+        if goal.recipe is not None:
+            from executive.hw.recipe import recipe_unmet
+            unmet += recipe_unmet(self, goal.recipe)
+        if goal.settings is not None:
+            unmet += self._settings_unmet(goal.settings)
+        unmet += [f"{obj} is on {self.support(obj)}, not {fix}" for obj, fix in goal.on.items()
                  if self.support(obj) != fix]
         if self.scenario.rules.stacking == "hanoi":
             for fix in {f for f in goal.on.values()}:
@@ -301,6 +431,16 @@ class World:
                 ranks = [self.scenario.object(o).rank for o in st]
                 if ranks != sorted(ranks, reverse=True):
                     unmet.append(f"the stack on {fix} is not larger below smaller: {', '.join(st)}")
+        return unmet
+
+    def _settings_unmet(self, settings) -> list[str]:
+        unmet = []
+        for fixture in settings.fixtures:
+            here = [o for o in self.objects if self.holder_of(o) is None and self.support(o) == fixture]
+            for kind in settings.each:
+                n = sum(1 for o in here if self.objects[o].spec.kind == kind)
+                if n != 1:
+                    unmet.append(f"{fixture} holds {n} {kind}{'s' if n != 1 else ''}, not 1")
         return unmet
 
     def goal_reached(self) -> bool:
@@ -316,6 +456,13 @@ class World:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _overlaps(spot: tuple[float, float], footprint: tuple[float, float], fb: FixtureBody, gap: float) -> bool:
+    """Whether an object at `spot` would stand on, or within `gap` of, fixture `fb` (a board on a table)."""
+    cx, cy = fb.spec.position
+    return abs(spot[0] - cx) < fb.half_x + footprint[0] / 2 + gap and \
+        abs(spot[1] - cy) < fb.half_y + footprint[1] / 2 + gap
 
 
 def _copy_extra(extra: dict) -> dict:

@@ -35,19 +35,106 @@ PUT = SkillSpec(
         C("holding", ("object",), "the robot holds {object}"),
         C("not_onto_self", ("object", "ref"), "{ref} is not {object} itself"),
         C("accepts", ("ref", "relation"), "{ref} takes things {relation} it"),
+        C("ref_on_surface", ("ref", "relation"), "for left of / right of: {ref} rests on a surface"),
         C("at_ref", ("ref",), "the robot is at {ref}", when="move_required"),
         C("not_larger_on_smaller", ("object", "ref"), "{object} is not larger than the top of {ref}",
           when="stacking:hanoi"),
     ),
     effects=(E("{object}", "{ref}"), E("{gripper}", "empty")),
-    postconditions=(C("object_rests_on_ref", ("object", "relation", "ref"), "{object} rests {relation} {ref}"),),
+    postconditions=(C("object_rests_on_ref", ("object", "relation", "ref"), "{object} rests {relation} {ref}"),
+                    C("object_beside_ref", ("object", "relation", "ref"),
+                      "for left of / right of: {object} lies {relation} {ref} on the same surface, in its frame")),
     retries=2,
+)
+
+POUR = SkillSpec(
+    verb="pour", roles=("object", "ref", "amount"),
+    summary="pour AMOUNT (or all) of what the held container holds into a reachable container",
+    preconditions=(
+        C("holding", ("object",), "the robot holds {object}"),
+        C("not_onto_self", ("object", "ref"), "{ref} is not {object} itself"),
+        C("is_container", ("ref",), "{ref} is a container"),
+        C("pours_from", ("object", "amount"), "{object} holds at least {amount} (a mixture pours only 'all')"),
+        C("reach_ref", ("ref",), "{ref} is within reach", when="move_required"),
+    ),
+    effects=(E("{ref} <ingredient>", "+ {amount}"), E("stirred since last addition", "false")),
+    postconditions=(C("amount_moved", ("object", "ref"), "what left {object} arrived in {ref}, exactly"),),
+    retries=0,
+)
+
+STIR = SkillSpec(
+    verb="stir", roles=("object",), summary="stir a container's contents with the spoon",
+    preconditions=(
+        C("holding_spoon", (), "the robot holds the spoon"),
+        C("stirrable", ("object",), "{object} is a container"),
+        C("at_object", ("object",), "{object} is within reach", when="move_required"),
+    ),
+    effects=(E("stirred since last addition", "true"),),
+    postconditions=(C("was_stirred", ("object",), "{object} was stirred"),),
+    retries=0,
+)
+
+CHOP = SkillSpec(
+    verb="chop", roles=("object",), summary="chop the food in a container with the knife, on the cutting board",
+    preconditions=(
+        C("holding_knife", (), "the robot holds the knife"),
+        C("choppable", ("object",), "{object} is food that can be chopped"),
+        C("on_cutting_board", ("object",), "{object} is on the cutting board"),
+        C("not_chopped", ("object",), "{object} holds food not yet chopped"),
+        C("at_object", ("object",), "{object} is within reach", when="move_required"),
+    ),
+    effects=(E("{object} state", "chopped"),),
+    postconditions=(C("was_chopped", ("object",), "{object} is chopped"),),
+    retries=0,
+)
+
+WAIT = SkillSpec(
+    verb="wait", roles=("amount",), summary="let simulated time pass; food on a lit stove cooks",
+    preconditions=(), effects=(E("<food> state", "cooking → cooked"),),
+    postconditions=(C("time_passed", ("amount",), "{amount} passed"),), retries=0,
+)
+
+TURN_ON = SkillSpec(
+    verb="turn on", roles=("object",), summary="turn a stove on (reach its knob)",
+    preconditions=(C("switchable", ("object",), "{object} can be switched"),
+                   C("is_off", ("object",), "{object} is off"),
+                   C("at_object", ("object",), "the robot is at {object}", when="move_required")),
+    effects=(E("{object}", "on"),),
+    postconditions=(C("switched_on", ("object",), "{object} is on"),), retries=1,
+)
+
+TURN_OFF = SkillSpec(
+    verb="turn off", roles=("object",), summary="turn a stove off (reach its knob)",
+    preconditions=(C("switchable", ("object",), "{object} can be switched"),
+                   C("is_on", ("object",), "{object} is on"),
+                   C("at_object", ("object",), "the robot is at {object}", when="move_required")),
+    effects=(E("{object}", "off"),),
+    postconditions=(C("switched_off", ("object",), "{object} is off"),), retries=1,
+)
+
+OPEN = SkillSpec(
+    verb="open", roles=("object",), summary="open a door (the refrigerator)",
+    preconditions=(C("openable", ("object",), "{object} has a door"),
+                   C("is_closed", ("object",), "{object} is closed"),
+                   C("at_object", ("object",), "the robot is at {object}", when="move_required")),
+    effects=(E("{object}", "open"),),
+    postconditions=(C("door_opened", ("object",), "{object} is open"),), retries=1,
+)
+
+CLOSE = SkillSpec(
+    verb="close", roles=("object",), summary="close a door (the refrigerator)",
+    preconditions=(C("openable", ("object",), "{object} has a door"),
+                   C("is_open", ("object",), "{object} is open"),
+                   C("at_object", ("object",), "the robot is at {object}", when="move_required")),
+    effects=(E("{object}", "closed"),),
+    postconditions=(C("door_closed", ("object",), "{object} is closed"),), retries=1,
 )
 
 DONE = SkillSpec(verb="done", roles=(), summary="the task is complete", preconditions=(), effects=(),
                  postconditions=(), retries=0)
 
-SKILLS: dict[str, SkillSpec] = {s.verb: s for s in (MOVE_TO, PICK_UP, PUT, DONE)}
+SKILLS: dict[str, SkillSpec] = {s.verb: s for s in (MOVE_TO, PICK_UP, PUT, POUR, STIR, CHOP, WAIT, TURN_ON,
+                                                     TURN_OFF, OPEN, CLOSE, DONE)}
 
 
 def spec_for(verb: str) -> SkillSpec:

@@ -14,6 +14,9 @@ Semantics (see docs/pre_postconditions.md):
 
 from __future__ import annotations
 
+import copy
+
+from executive.hw import kitchen
 from executive.hw.motion import Motion, Unreachable
 from executive.hw.world import World
 from executive.skills.catalog import spec_for
@@ -72,10 +75,14 @@ class SkillRun:
         return failed_conditions(self.spec.preconditions, self.bound)
 
     def start(self) -> str:
+        kitchen.sync(self.world)
         reasons = self.check()
         if reasons:
             self.status, self.reason = "refused", reasons[0]
             return self.status
+        self.bound.before = {"time": self.world.sim_time,
+                             "contents": copy.deepcopy(kitchen.state(self.world)["contents"])
+                             if kitchen.active(self.world) else {}}
         try:
             self.motion = self._plan()
         except Unreachable as exc:
@@ -100,6 +107,7 @@ class SkillRun:
         assert self.motion is not None
         if not self.motion.step():
             return self.status
+        kitchen.sync(self.world)  # food cooked while the robot moved or waited; the pan may have moved
         if not self.motion.ok:
             self.status, self.reason = "failed", self.motion.reason
             return self.status
@@ -121,6 +129,7 @@ class SkillRun:
     def halt(self) -> None:
         if self.motion is not None:
             self.motion.halt()
+            kitchen.sync(self.world)
         if not self.final:
             self.status, self.reason = "failed", "halted"
 
