@@ -54,13 +54,13 @@ def _colour(value: object) -> Colour:
 
 
 FixtureKind = Literal["table", "peg", "bin", "surface", "counter", "shelf", "stove", "sink", "refrigerator",
-                      "placemat", "board", "area"]
+                      "placemat", "board", "area", "wall"]
 
 #: the relations a fixture of each kind accepts for `put`
 ACCEPTS: dict[str, tuple[str, ...]] = {
     "table": ("on",), "peg": ("on",), "bin": ("in",), "surface": ("on",), "counter": ("on",),
     "shelf": ("on",), "stove": ("on",), "sink": ("in",), "refrigerator": ("in",), "placemat": ("on",),
-    "board": ("on",), "area": ("on",),
+    "board": ("on",), "area": ("on",), "wall": (),
 }
 
 

@@ -205,6 +205,16 @@ def _cartesian(world: World, arm: str, q_start: np.ndarray, a, b, what: str) -> 
     return path
 
 
+def _support_chain(world: World, support: str) -> set[str]:
+    """A support and what it stands on when it is thin (a placemat, a board): fingertips closing on a
+    flat object reach below the mat's top."""
+    out = {support}
+    fb = world.fixtures.get(support)
+    if fb is not None and fb.spec.on is not None and fb.spec.size[2] < 0.03:
+        out.add(fb.spec.on)
+    return out
+
+
 def pick_motion(world: World, arm: str, obj: str, *, slip: bool = False) -> Motion:
     """Approach `obj` from above, close the gripper on it, lift. `slip`: the grasp fails (noise)."""
     pos, orn = world.object_pose(obj)
@@ -217,7 +227,7 @@ def pick_motion(world: World, arm: str, obj: str, *, slip: bool = False) -> Moti
     up = list(reversed(down))
     width = min(ob.footprint)
     below = set(world.stack(world.support(obj)))
-    ignore_down = {obj} | below | {world.support(obj)}
+    ignore_down = {obj} | below | _support_chain(world, world.support(obj))
 
     def slices() -> Iterator[None]:
         yield from _gripper_slices(world, arm, 0.09, 2)
@@ -272,7 +282,7 @@ def place_motion(world: World, arm: str, target: tuple[float, float, float], sup
         raise Unreachable(f"the {arm} arm cannot move straight down to {support}")
     up = list(reversed(down))
     neighbours = {o for o in world.objects if o != obj and world.holder_of(o) is None and world.support(o) == support}
-    ignore_down = {obj, support} | neighbours
+    ignore_down = {obj} | _support_chain(world, support) | neighbours
 
     def slices() -> Iterator[None]:
         yield from _joint_slices(world, arm, q_above, set())

@@ -227,7 +227,7 @@ class World:
         rx, ry = bx + 0.55 * math.cos(byaw), by + 0.55 * math.sin(byaw)
         spots = sorted(((float(x), float(y)) for x in xs for y in ys),
                        key=lambda s: (round(math.hypot(s[0] - rx, s[1] - ry), 6), s))
-        if fb.spec.kind == "bin":
+        if fb.spec.kind in ("bin", "placemat"):  # centred: a place setting is laid out around its middle
             spots = sorted(spots, key=lambda s: (round(math.hypot(s[0] - cx, s[1] - cy), 6), s))
         children = [f for f in self.fixtures.values() if f.spec.on == fb.name]
         if fb.spec.kind not in ("bin", "peg"):
@@ -324,6 +324,13 @@ class World:
         d = half_along(ref) + half_along(obj) + gap
         x, y = rpos[0] + sign * d * ly[0], rpos[1] + sign * d * ly[1]
         ox, oy = self.objects[obj].footprint
+        # slide along the frame's forward axis (not sideways) to keep a long object on the surface
+        cx, cy = fb.spec.position
+        lim_x, lim_y = fb.half_x - ox / 2, fb.half_y - oy / 2
+        if abs(ly[0]) < 1e-9 and lim_x >= 0:
+            x = min(max(x, cx - lim_x), cx + lim_x)
+        elif abs(ly[1]) < 1e-9 and lim_y >= 0:
+            y = min(max(y, cy - lim_y), cy + lim_y)
         if abs(x - fb.spec.position[0]) + ox / 2 > fb.half_x + 1e-6 or \
                 abs(y - fb.spec.position[1]) + oy / 2 > fb.half_y + 1e-6:
             raise ValueError(f"there is no room {side} {ref} on {support}")

@@ -104,6 +104,8 @@ def accepts(b: Bound) -> Verdict:
         fixture = world.fixtures[b.ref].spec
         if b.relation in fixture.accepts:
             return True, ""
+        if not fixture.accepts:
+            return False, f"nothing can be put on or in {b.ref}"
         return False, f"things go {' or '.join(fixture.accepts)} {b.ref}, not {b.relation} it: say 'put {b.object} {fixture.accepts[0]} {b.ref}'"
     if b.ref in world.objects:
         if b.relation in ("left of", "right of"):
