@@ -1,0 +1,73 @@
+"""How fast the simulator replays whole demonstrations, per world (what `executive demonstrate` does).
+
+Each row builds a fresh World (PyBullet start-up included), runs the script through a
+TeachingSession without a library, and reports wall and simulated seconds. Run:
+
+    python bench/sim_speed.py [--repeat N]
+
+The issue's target: a whole risotto demonstration (about 80 instructions) replays in under 60 s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from executive.hw.world import World
+from executive.scenario import load_scenario
+from executive.session.teaching import TeachingSession
+from executive.studies import risotto, table_setting
+from executive.studies.hanoi_instructions import solving_script
+
+
+def box_sorting_sheet_1() -> list[str]:
+    goal = load_scenario("box_sorting").goal("sheet 1").on
+    return [t for box, bin_name in goal.items() for t in (f"pick up {box}", f"put {box} in {bin_name}")]
+
+
+CASES = [
+    ("hanoi", "hanoi", "optimal from LLL (7 moves)", lambda: solving_script("LLL")),
+    ("box_sorting", "box_sorting", "kit sheet 1", box_sorting_sheet_1),
+    ("risotto", "risotto", "whole recipe, Figure 6.10 order", risotto.figure_6_10),
+    ("table_setting", "table_setting", "all of a kind first", table_setting.all_of_a_kind_first),
+    ("table_setting", "table_setting", "place by place", table_setting.place_by_place),
+]
+
+
+def replay(scenario_name: str, instructions: list[str]) -> dict:
+    t0 = time.perf_counter()
+    scenario = load_scenario(scenario_name)
+    world = World(scenario)
+    try:
+        session = TeachingSession(world, None, task=scenario_name, instructor="bench", scenario=scenario_name)
+        session.start()
+        t1 = time.perf_counter()
+        statuses = [session.command(text).status for text in instructions]
+        session.finish()
+        t2 = time.perf_counter()
+        return {"n": len(instructions), "total": t2 - t0, "startup": t1 - t0, "run": t2 - t1,
+                "sim": world.sim_time, "goal": world.goal_reached(),
+                "ok": sum(1 for s in statuses if s == "success")}
+    finally:
+        world.close()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=1, help="runs per row; the median is reported")
+    args = ap.parse_args()
+    header = (f"{'scenario':<14} {'script':<32} {'instr':>5} {'ok':>4} {'goal':>5} {'wall s':>7} "
+              f"{'start s':>7} {'s/instr':>8} {'sim s':>7} {'sim/wall':>8}")
+    print(header)
+    print("-" * len(header))
+    for name, scenario, label, make in CASES:
+        runs = [replay(scenario, make()) for _ in range(max(1, args.repeat))]
+        r = sorted(runs, key=lambda x: x["total"])[len(runs) // 2]
+        per = statistics.median(x["run"] / max(x["n"], 1) for x in runs)
+        print(f"{name:<14} {label:<32} {r['n']:>5} {r['ok']:>4} {str(r['goal']):>5} {r['total']:>7.2f} "
+              f"{r['startup']:>7.2f} {per:>8.4f} {r['sim']:>7.0f} {r['sim'] / r['total']:>8.1f}")
+
+
+if __name__ == "__main__":
+    main()
