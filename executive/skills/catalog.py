@@ -141,3 +141,32 @@ def spec_for(verb: str) -> SkillSpec:
     if verb not in SKILLS:
         raise KeyError(f"no basis behaviour for '{verb}'; implemented: {', '.join(SKILLS)}")
     return SKILLS[verb]
+
+
+def markdown() -> str:
+    """Every skill's semantics table (docs/pre_postconditions.md is this, regenerated)."""
+    from executive.skills import run
+    out = ["# Basis behaviours: roles, preconditions, effects, postconditions", "",
+           "Generated from `executive/skills/catalog.py` by `python -m executive.skills.catalog`; do not edit by hand.",
+           "", "## How a skill runs", "", run.__doc__.split("Semantics (see docs/pre_postconditions.md):", 1)[1].strip(),
+           "", "A condition marked *when move_required* is checked only in worlds whose robot must drive to things "
+           "(not box sorting); *when stacking:hanoi* only under the Hanoi rule. \"At X\" means the base stands at X's "
+           "station or X lies in the arms' work zone from where it stands.", ""]
+    for spec in SKILLS.values():
+        roles = ", ".join(spec.roles) or "—"
+        if spec.optional_roles:
+            roles += f" (optional: {', '.join(spec.optional_roles)})"
+        out += [f"## `{spec.verb}`", "", spec.summary + ".", "", f"Roles: {roles}. Retries: {spec.retries}.", "",
+                "| kind | predicate | reads | meaning |", "|---|---|---|---|"]
+        for kind, conds in (("pre", spec.preconditions), ("post", spec.postconditions)):
+            for c in conds:
+                when = f" *(when {c.when})*" if c.when else ""
+                out.append(f"| {kind} | `{c.predicate}` | {', '.join(c.roles) or '—'} | {c.text}{when} |")
+        for e in spec.effects:
+            out.append(f"| effect | | | `{e.feature}` := `{e.value}` |")
+        out.append("")
+    return "\n".join(out)
+
+
+if __name__ == "__main__":
+    print(markdown())
