@@ -55,11 +55,14 @@ def correction_for(help_data: dict) -> str:
         return "done"
     disk, peg = disk_move(path[0], path[1])
     offered = list(help_data.get("options") or []) + list(help_data.get("choices") or [])
-    for option in offered:
-        if "(" in option and option.endswith(")"):
-            args = [a.strip() for a in option[option.index("(") + 1:-1].split(",")]
-            if args[:2] == [disk, peg]:
-                return option
+    calls = [o for o in offered if "(" in o and o.endswith(")")]
+    for option in calls:
+        args = [a.strip() for a in option[option.index("(") + 1:-1].split(",")]
+        if args[:2] == [disk, peg]:
+            return option
+    for option in calls:  # the same subtask with this move's arguments, even if never demonstrated
+        if option.count(",") == 1:
+            return f"{option[:option.index('(')]}({disk}, {peg})"
     return next_instruction(state, disk, peg)
 
 
@@ -139,18 +142,19 @@ def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0) -> int:
         with Library(library_dir) as lib:
             report = learn_task(lib, "hanoi")
         say(f"learned hanoi v{report.version} from {report.demonstrations} demonstrations")
-        first = {}
+        first = {code: who.run(code, correct=False)[0] for code in ALL_CODES}
+        counts = Counter(first.values())
+        say(_table("learned diagram, robot at home", first))
+        say(f"first pass: {counts.get('solved', 0)}/27 solved, {counts.get('ambiguous', 0)} ambiguous, "
+            f"{counts.get('unknown_state', 0)} unknown (seed 6.1.4: 11 solved, LLM ambiguous, unseen states unknown)")
         total_corrections = 0
         for code in ALL_CODES:
+            if first[code] == "solved":
+                continue
             outcome, corrections, data = who.run(code, correct=True)
-            first[code] = outcome
             total_corrections += corrections
-            say(f"  run from {code}: {outcome}" + (f", {corrections} correction(s), then {data['outcome']}"
-                                                     if corrections else ""))
-        counts = Counter(first.values())
-        say(_table("first pass", first))
-        say(f"first pass: {counts.get('solved', 0)}/27 solved, {counts.get('ambiguous', 0)} ambiguous, "
-            f"{counts.get('unknown_state', 0)} unknown; {total_corrections} corrections given over Zenoh")
+            say(f"  correcting from {code}: {corrections} help request(s) answered, then {data['outcome']}")
+        say(f"{total_corrections} corrections given over Zenoh")
         second = {code: who.run(code, correct=False)[0] for code in ALL_CODES}
         say(_table("second pass", second))
         solved = sum(1 for v in second.values() if v == "solved")
