@@ -44,6 +44,9 @@ def init(world) -> None:
         "stirred": {o.name: False for o in containers},
         "log": [],
         "synced": world.sim_time,
+        # the pot the recipe cooks in: the empty container that starts on a stove (else the first empty one)
+        "pan": next((o.name for o in containers if not o.contents and sc.fixture(o.on).kind == "stove"),
+                    next((o.name for o in containers if not o.contents), None)),
     }
 
 
@@ -183,6 +186,18 @@ def switch(world, fixture: str, on: bool) -> None:
 def set_door(world, fixture: str, open_: bool) -> None:
     state(world)["doors"][fixture] = open_
     _log(world, "door", fixture=fixture, open=open_)
+    show_doors(world)
+
+
+def show_doors(world) -> None:
+    """Pose every door body as the symbolic state says (after a change, and after undo)."""
+    from executive.hw.bodies import pose_door
+    if not active(world):
+        return
+    for name, is_open in state(world)["doors"].items():
+        fb = world.fixtures[name]
+        if fb.door is not None:
+            pose_door(world.client, fb, is_open)
 
 
 # -- perception ---------------------------------------------------------------------------------------
@@ -219,9 +234,8 @@ def features(world) -> dict[str, str | bool]:
         out[fixture] = "on" if on else "off"
         held = [n for n in world.objects if world.holder_of(n) is None and world.support(n) == fixture]
         out[f"{fixture} holds"] = ", ".join(sorted(held)) or "nothing"
-    pans = utensils(world)
-    if pans:
-        out["stirred since last addition"] = bool(k["stirred"][pans[0]])
+    if k["pan"] is not None:
+        out["stirred since last addition"] = bool(k["stirred"][k["pan"]])
     return out
 
 

@@ -414,6 +414,7 @@ class World:
         self.robot_at = snap.robot_at
         self.sim_time = snap.sim_time
         self.extra = _copy_extra(snap.extra)
+        kitchen.show_doors(self)
 
     def poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
         """Every movable object's pose (for tests and physical-truth checks)."""
