@@ -7,7 +7,7 @@ import numpy as np
 from executive.hw import kitchen as K
 from executive.hw.perception import perceive
 
-from conftest import run_script
+from kitchen_helpers import run_script
 
 
 def assert_refused_untouched(session, world, text, *needles):

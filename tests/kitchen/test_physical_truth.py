@@ -7,7 +7,7 @@ import pybullet as p
 from executive.hw import kitchen as K
 from executive.hw.perception import perceive
 
-from conftest import run_script
+from kitchen_helpers import run_script
 
 
 def in_frame(world, point, fixture):

@@ -7,7 +7,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import World
 from executive.studies import risotto
 
-from conftest import run_script
+from kitchen_helpers import run_script
 
 
 def cook(scenario, name):

@@ -8,7 +8,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import World
 from executive.studies import table_setting as ts
 
-from conftest import run_script
+from kitchen_helpers import run_script
 
 
 @pytest.fixture(scope="module")
