@@ -92,3 +92,10 @@ def test_put_left_of_an_object_not_on_a_surface(dining):
                        "move to placemat 1"], task="table_setting")
     assert_refused_untouched(s, dining, "put bowl 1 left of plate 1", "plate 1 is not on a surface", "gripper")
     assert_refused_untouched(s, dining, "put bowl 1 left of placemat 1", "not left of it")
+
+
+def test_the_named_gripper_is_used_or_refused(dining):
+    s = ready(dining, ["move to cup 1", "pick up cup 1 with left gripper", "move to cup 2"], task="table_setting")
+    assert dining.holder_of("cup 1") == "left" and perceive(dining)["left gripper"] == "cup 1"
+    assert_refused_untouched(s, dining, "pick up cup 2 with left gripper", "the left gripper is not free", "cup 1")
+    assert s.command("pick up cup 2").status == "success" and dining.holder_of("cup 2") == "right"
