@@ -173,14 +173,18 @@ def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | N
         moves = itertools.cycle(["move to left peg", "move to right peg"])  # HOOK: valid in any Hanoi state
         fb = client.feedback()
 
-        def ack() -> None:
+        out = []
+        for i in range(n + warmup):
+            t0 = time.perf_counter()
             verdict = client.instruction(next(moves), "bench")
             assert verdict["ok"], verdict
             cid = verdict["id"]
             fb.wait(lambda m: m["ref"] == cid and m["kind"] == "ack", 10)
-            fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)  # idle before the next
-
-        return timed(ack, n, warmup)
+            if i >= warmup:
+                out.append((time.perf_counter() - t0) * 1e3)
+            # not timed: let the move finish so the next instruction finds the robot idle
+            fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)
+        return np.array(out)
     finally:
         client.close()
         proc.terminate()

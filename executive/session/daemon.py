@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import itertools
 import logging
+import os
 import queue
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -26,6 +28,7 @@ from executive.session.learning import NothingToLearn, load_policy, saver
 from executive.session.teaching import TeachingSession
 
 log = logging.getLogger("executive.daemon")
+TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 
 #: how long a Zenoh callback waits for the main thread's verdict before giving up
 VERDICT_TIMEOUT = 20.0
@@ -53,6 +56,9 @@ class Daemon:
         self.goal = goal
         self.noise = noise
         self.gui = gui
+        # Zenoh's callback threads need the GIL to hand a command over; with Python's default 5 ms
+        # switch interval a busy main thread delays every verdict by up to 5 ms (measured).
+        sys.setswitchinterval(0.0002)
         self.commands: queue.Queue[_Slot] = queue.Queue()
         self._ids = itertools.count(1)
         self._stop = threading.Event()
@@ -66,6 +72,7 @@ class Daemon:
         self._last_progress = 0.0
         self._last_state = 0.0
         self._last_running: str | None = None
+        self._state_due = False
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
         self.link = LinkServer(robot, zenoh_config, self._handle)  # last: the token says "ready"
@@ -124,6 +131,8 @@ class Daemon:
 
     # -- command handling (main thread) -------------------------------------------------------------
     def process(self, slot: _Slot) -> None:
+        if TRACE:
+            t0 = time.perf_counter()
         try:
             verdict = getattr(self, f"_on_{slot.kind}")(slot.request)
         except Exception as exc:  # keep serving whatever one command did
@@ -131,7 +140,10 @@ class Daemon:
             verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
         slot.verdict = verdict
         slot.done.set()
-        self.publish_state()
+        if TRACE:
+            log.warning("trace %s: queued %.3f ms, processed %.3f ms", slot.kind, (t0 - slot.received) * 1e3,
+                        (time.perf_counter() - t0) * 1e3)
+        self._state_due = True  # published after the verdict is on its way (see serve)
 
     def _session(self, instructor: str | None) -> TeachingSession:
         if self.teach is not None:
@@ -355,6 +367,10 @@ class Daemon:
                         self.process(self.commands.get_nowait())
                     except queue.Empty:
                         break
+            if self._state_due:
+                time.sleep(0)  # let the Zenoh thread take the GIL and send the verdict first
+                self._state_due = False
+                self.publish_state()
             moved = self.tick()
             if moved and self.running_text() != self._last_running or \
                     moved and time.perf_counter() - self._last_state >= STATE_PERIOD:

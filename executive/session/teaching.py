@@ -123,7 +123,7 @@ class TeachingSession:
         reasons = SkillRun(self.world, instruction).check()
         if reasons:
             return self._refuse(instruction.text, reasons[0], before, started)
-        self._current = (instruction, before, started, sim0, self.world.snapshot())
+        self._current = (instruction, before, started, sim0, None)  # snapshot taken by the first poll
         self.runner.submit(instruction)  # the next tick plans the motion and starts it
         return CommandResult(instruction.text, "running", None, None, instruction)
 
@@ -131,6 +131,8 @@ class TeachingSession:
         """Advance the running instruction by one tick; its result once it has ended."""
         if self._current is None:
             return None
+        if self._current[4] is None:  # before anything moves: what undo and resume go back to
+            self._current = (*self._current[:4], self.world.snapshot())
         self.runner.tick()
         return self._ended()
 
@@ -167,7 +169,8 @@ class TeachingSession:
         self.runner.resume()
         if self._current is not None:
             instruction, *_rest, snap = self._current
-            self.world.restore(snap)
+            if snap is not None:
+                self.world.restore(snap)
             self.runner.submit(instruction)
             self.runner.tick()
 
@@ -179,7 +182,8 @@ class TeachingSession:
         if not self.runner.paused:
             self.runner.pause()
             self.runner.tick()
-        self.world.restore(snap)
+        if snap is not None:
+            self.world.restore(snap)
         self.runner.resume()
         self._current = None
         return instruction.text
