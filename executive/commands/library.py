@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 from executive.commands.common import emit, open_library
+from executive.errors import InputError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("library", help="list demonstrations, executions and diagrams in the library")
+    p = sub.add_parser("library", help="list the library; `library stats TASK`; `library rename OLD NEW`",
+                       description="With no action: list records. `stats TASK`: instances per action-series length in"
+                                   " the task's demonstrations (seed Figure 4.3). `rename OLD NEW`: rename a subtask"
+                                   " everywhere (its diagram versions and every task that calls it).")
+    p.add_argument("action", nargs="*", metavar="ACTION", help="stats TASK | rename OLD NEW")
     p.add_argument("--task", help="only this task's records")
     p.add_argument("--kind", choices=("demonstration", "execution", "diagram"), help="only records of this kind")
     p.add_argument("--json", action="store_true", help="one JSON object per record (PROTOCOL.md)")
@@ -14,6 +19,14 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    if args.action:
+        verb, rest = args.action[0], args.action[1:]
+        if verb == "stats" and len(rest) == 1:
+            return stats(args, rest[0])
+        if verb == "rename" and len(rest) == 2:
+            return rename(args, *rest)
+        raise InputError(f"unknown library action {' '.join(args.action)!r}; valid: `library stats TASK`,"
+                         " `library rename OLD NEW`, or no action to list records")
     library = open_library(args)
     try:
         infos = library.records(task=args.task, kind=args.kind)
@@ -37,4 +50,66 @@ def run(args) -> int:
                   f"{info.steps:>4} steps  {state}{extra}")
     if not infos and not args.json:
         print("the library is empty" + (f" for task {args.task}" if args.task else ""))
+    return 0
+
+
+def stats(args, task: str) -> int:
+    from executive.decision import histogram
+    from executive.session.learning import demonstrations
+
+    library = open_library(args)
+    try:
+        demos = demonstrations(library, task)
+    finally:
+        library.close()
+    if not demos:
+        raise InputError(f"no complete demonstrations of task '{task}'")
+    rows = histogram(demos)
+    if args.json:
+        for r in rows:
+            emit(r.to_json())
+        return 0
+    print(f"{task}: {len(demos)} demonstrations, {sum(len(d['steps']) for d in demos)} steps")
+    print("length  instances  series  recurring  most frequent")
+    width = max((r.instances for r in rows), default=1) or 1
+    for r in rows:
+        j = r.to_json()
+        bar = "#" * max(0, round(30 * r.instances / width))
+        print(f"{j['length']:>6}  {j['instances']:>9}  {j['series']:>6}  {j['recurring']:>9}  {j.get('top_pattern') or '-'}  {bar}")
+    return 0
+
+
+def rename(args, old: str, new: str) -> int:
+    from executive.decision import HierarchicalPolicy
+    from executive.decision.policy import policy_from_json
+
+    library = open_library(args)
+    try:
+        touched = []
+        for task in library.diagram_names(kind="task"):
+            instructors = sorted({v["instructor"] for v in library.diagram_versions(task)}, key=lambda x: x or "")
+            for who in instructors:
+                newest = [v["version"] for v in library.diagram_versions(task) if v["instructor"] == who]
+                blob = library.load_diagram(task, version=max(newest))[1]
+                policy = policy_from_json(blob, task)
+                if not isinstance(policy, HierarchicalPolicy) or old not in policy.subtasks:
+                    continue
+                try:
+                    policy.rename(old, new)
+                except ValueError as exc:
+                    raise InputError(str(exc)) from exc
+                library.save_diagram(task, policy.to_json(), instructor=who,
+                                     meta={"format": "hierarchical", "source": f"rename {old} -> {new}"})
+                touched.append(task if who is None else f"{task} ({who})")
+        if old in library.diagram_names(kind="subtask"):
+            try:
+                library.rename_diagram(old, new)
+            except ValueError as exc:
+                raise InputError(str(exc)) from exc
+        elif not touched:
+            known = ", ".join(library.diagram_names(kind="subtask")) or "none"
+            raise InputError(f"no subtask named '{old}'; known subtasks: {known}")
+    finally:
+        library.close()
+    print(f"renamed {old} to {new}" + (f" in {', '.join(sorted(set(touched)))}" if touched else ""))
     return 0

@@ -24,7 +24,7 @@ from executive.link import LinkServer, Verdict
 from executive.memory import Library
 from executive.scenario import Scenario, ScenarioError
 from executive.session.execution import ExecutionSession
-from executive.session.learning import NothingToLearn, load_policy, saver
+from executive.session.learning import NothingToLearn, load_policy, saver, subtask_library
 from executive.session.teaching import TeachingSession
 
 log = logging.getLogger("executive.daemon")
@@ -118,9 +118,7 @@ class Daemon:
         if self.run is not None and not self.run.finished and self.run.runner.busy():
             return self.run.decide.bb.instruction.text
         session = self.teach or self.free
-        if session is not None and session.busy:
-            return session._current[0].text  # type: ignore[index]
-        return None
+        return session.running if session is not None else None
 
     def publish_state(self) -> None:
         self.link.publish_state(perceive(self.world).to_dict(), self.mode, self.running_text())
@@ -200,6 +198,7 @@ class Daemon:
             task = req.task or self.scenario.name
             self.teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
                                          scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
+            self.teach.matcher, self.teach.library_policy = subtask_library(self.library)
             rid = self.teach.start()
             self.feedback("ack", rid, f"demonstration of {task} started", {"record": rid, "task": task})
             return Verdict.accept(rid)  # type: ignore[arg-type]
@@ -207,7 +206,7 @@ class Daemon:
             return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"
                                   f" (got {action!r})")
         if self.teach.busy and action in ("finish", "undo"):
-            return Verdict.reject(f"the robot is busy with '{self.teach._current[0].text}'; {action} after it has finished")
+            return Verdict.reject(f"the robot is busy with '{self.teach.running}'; {action} after it has finished")
         rid = self.teach.record_id
         if action == "undo":
             result = self.teach.undo()
@@ -223,6 +222,22 @@ class Daemon:
             self.feedback("success", rid, f"demonstration {rid} finished", {"record": rid, **summary})
             self.teach = None
             return Verdict.accept(rid)  # type: ignore[arg-type]
+        if action == "select":
+            if self.teach.busy:
+                return Verdict.reject(f"the robot is busy with '{self.teach.running}'; select after it has finished")
+            call = req.name if req.args is None else f"{req.name}({', '.join(req.args)})"
+            result = self.teach.select(call)
+            if result.status in ("refused", "failed"):
+                self.feedback("error", None, f"select refused: {result.reason}", {"call": call, "reason": result.reason})
+                return Verdict.reject(result.reason or "refused")
+            ref = self._id("cmd")
+            self.feedback("ack", ref, f"ack: {call}", {"instruction": call, "subtask": True})
+            if result.status == "running":
+                self.current_ref = ref
+                self.feedback("progress", ref, f"{call}: {self.teach.running}", {"instruction": self.teach.running})
+            else:
+                self._report(ref, result)
+            return Verdict.accept(ref)
         if action == "abort":
             self.teach.cancel()
             self.teach.abort()
@@ -331,9 +346,17 @@ class Daemon:
         session = self.teach or self.free
         if session is not None and session.busy:
             result = session.poll()
-            if result is not None:
+            if result is not None and result.status == "running":  # a selected subtask's next step
+                self.feedback("progress", self.current_ref, f"{result.text}: {session.running}",
+                              {"instruction": session.running})
+            elif result is not None:
                 self._report(self.current_ref, result)
                 self.current_ref = None
+                if session is self.teach and result.status == "success" and result.step is not None:
+                    offers = session.suggestions()
+                    if offers:
+                        self.feedback("suggestions", None, "known subtasks match: " +
+                                      ", ".join(o["call"] for o in offers), {"suggestions": offers})
                 self.publish_state()
             elif now - self._last_progress >= PROGRESS_PERIOD:
                 self.feedback("progress", self.current_ref, session.progress() or "running",

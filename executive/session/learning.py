@@ -118,6 +118,49 @@ def other_subtasks(library: Library, task: str) -> list[HierarchicalPolicy]:
     return out
 
 
+def subtask_library(library: Library):
+    """Every subtask the library knows, across tasks: (SubtaskMatcher, a policy able to run them).
+
+    What a teaching session offers (seed 5.6) and runs when the instructor selects one. None, None
+    when nothing has been learned yet.
+    """
+    from executive.decision import InfluenceDiagram, SubtaskMatcher, learn
+
+    known: dict = {}
+    for name in library.diagram_names(kind="task"):
+        found = library.load_diagram(name)
+        if found is None:
+            continue
+        try:
+            policy = policy_from_json(found[1], name)
+        except ValueError:
+            continue
+        if isinstance(policy, HierarchicalPolicy):
+            for sub, pair in policy.library().items():
+                known.setdefault(sub, pair)
+    if not known:
+        return None, None
+    root: InfluenceDiagram = learn([({}, "done")])
+    runner = HierarchicalPolicy("library", {**{n: d for n, (_s, d) in known.items()}, "library": root},
+                                {n: s for n, (s, _d) in known.items()})
+    return SubtaskMatcher(known), runner
+
+
+def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None:
+    """A relearned subtask with the same steps as one the operator renamed keeps the operator's name."""
+    try:
+        previous = load_policy(library, task)
+    except NothingToLearn:
+        return
+    if not isinstance(previous, HierarchicalPolicy):
+        return
+    names = {tuple(st.flat): name for name, st in previous.subtasks.items()}
+    for name, st in list(policy.subtasks.items()):
+        old = names.get(tuple(st.flat))
+        if old and old != name and old not in policy.subtasks:
+            policy.rename(name, old)
+
+
 def learn_task(library: Library, task: str) -> LearnReport:
     demos = demonstrations(library, task)
     if not demos:
@@ -127,6 +170,7 @@ def learn_task(library: Library, task: str) -> LearnReport:
     reuse = other_subtasks(library, task) or None
     fixes = corrections(library, task)
     policy = learn_policy(demos, task=task, library_subtasks=reuse)
+    _keep_names(policy, library, task)
     applied = _replay(policy, fixes)
     meta = {"format": "hierarchical", "demonstrations": len(demos), "corrections": applied,
             "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden)}

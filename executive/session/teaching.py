@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from executive.bt.tree import Runner
 from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
+from executive.language import _CALL_RE as CALL_RE
 from executive.language import LanguageError, parse
 from executive.memory import Library
 from executive.skills.run import SkillRun
@@ -46,6 +47,28 @@ class _Done:
     step: Step
 
 
+@dataclass
+class _Running:
+    """The instruction in progress: what it is, where it started, and who chose it."""
+
+    instruction: Instruction
+    before: object
+    started: float
+    sim0: float
+    snapshot: Snapshot | None = None  # taken by the first poll, before anything moves
+    chosen_by: str = "instructor"
+    parent: str | None = None
+
+
+@dataclass
+class _Selected:
+    """A known subtask the instructor selected: its diagram decides until its `done`."""
+
+    policy: object
+    stack: list
+    call: str
+
+
 class TeachingSession:
     """One demonstration on one world. `start()`, then `command(text)` per instruction, then `finish()`."""
 
@@ -64,7 +87,10 @@ class TeachingSession:
         self._undo: list[_Done] = []
         self._t0: float | None = None
         self._sim0 = world.sim_time
-        self._current: tuple | None = None  # (instruction, state before, wall start, sim start, snapshot)
+        self._current: _Running | None = None
+        self._selected: _Selected | None = None
+        self.matcher = None  # a decision.SubtaskMatcher over known subtasks, if the caller gives one
+        self.library_policy = None  # a policy that can run those subtasks (see learning.subtask_library)
         self.finished = False
 
     # -- lifecycle ------------------------------------------------------------------------------
@@ -82,8 +108,14 @@ class TeachingSession:
         self.steps.append(step)
 
     def command(self, text: str) -> CommandResult:
-        """One instruction as the instructor typed it (or `undo`), run to its end."""
+        """One instruction as the instructor typed it (or `undo`, or a subtask call), run to its end."""
         result = self.begin(text)
+        while result.status == "running":
+            result = self.poll() or result
+        return result
+
+    def run_selected(self, call: str) -> CommandResult:
+        result = self.select(call)
         while result.status == "running":
             result = self.poll() or result
         return result
@@ -91,6 +123,11 @@ class TeachingSession:
     @property
     def busy(self) -> bool:
         return self._current is not None
+
+    @property
+    def running(self) -> str | None:
+        """The instruction in motion now, if any."""
+        return self._current.instruction.text if self._current is not None else None
 
     def begin(self, text: str) -> CommandResult:
         """Start one instruction: refusals come back at once (status `refused`), else `running`.
@@ -100,7 +137,7 @@ class TeachingSession:
         """
         if self._current is not None:
             self.measures.instructions += 1
-            return self._refuse(text, f"the robot is busy with '{self._current[0].text}'; wait until it has"
+            return self._refuse(text, f"the robot is busy with '{self._current.instruction.text}'; wait until it has"
                                       " finished (its success or error feedback)", perceive(self.world), time.time())
         if self._t0 is None:
             self._t0 = time.time()
@@ -109,6 +146,8 @@ class TeachingSession:
         self.measures.instructions += 1
         before = perceive(self.world)
         started, sim0 = time.time(), self.world.sim_time
+        if CALL_RE.match(text.strip()):
+            return self.select(text.strip(), _counted=True)
         try:
             instruction = parse(text, self.world.scenario.lexicon())
         except LanguageError as exc:
@@ -120,10 +159,14 @@ class TeachingSession:
         reason = self.runner.unsupported(instruction)
         if reason:
             return self._refuse(instruction.text, reason, before, started)
+        return self._start(instruction, before, started, sim0)
+
+    def _start(self, instruction: Instruction, before, started: float, sim0: float, chosen_by: str = "instructor",
+               parent: str | None = None) -> CommandResult:
         reasons = SkillRun(self.world, instruction).check()
         if reasons:
-            return self._refuse(instruction.text, reasons[0], before, started)
-        self._current = (instruction, before, started, sim0, None)  # snapshot taken by the first poll
+            return self._refuse(instruction.text, reasons[0], before, started, chosen_by, parent)
+        self._current = _Running(instruction, before, started, sim0, None, chosen_by, parent)
         self.runner.submit(instruction)  # the next tick plans the motion and starts it
         return CommandResult(instruction.text, "running", None, None, instruction)
 
@@ -131,10 +174,13 @@ class TeachingSession:
         """Advance the running instruction by one tick; its result once it has ended."""
         if self._current is None:
             return None
-        if self._current[4] is None:  # before anything moves: what undo and resume go back to
-            self._current = (*self._current[:4], self.world.snapshot())
+        if self._current.snapshot is None:  # before anything moves: what undo and resume go back to
+            self._current.snapshot = self.world.snapshot()
         self.runner.tick()
-        return self._ended()
+        result = self._ended()
+        if result is not None and self._selected is not None:
+            return self._continue_selected(result)
+        return result
 
     def progress(self) -> str | None:
         leaf = self.runner.step_node
@@ -143,21 +189,91 @@ class TeachingSession:
     def _ended(self) -> CommandResult | None:
         if self._current is None or not self.runner.step_done():
             return None
-        instruction, before, started, sim0, snap = self._current
+        cur = self._current
         self._current = None
+        instruction, before, started = cur.instruction, cur.before, cur.started
         outcome = self.runner.outcome()
         if outcome is None or outcome.status == "refused":
-            return self._refuse(instruction.text, outcome.reason if outcome else "refused", before, started)
-        self.measures.valid += 1
+            return self._refuse(instruction.text, outcome.reason if outcome else "refused", before, started,
+                                cur.chosen_by, cur.parent)
+        if cur.chosen_by == "instructor":
+            self.measures.valid += 1
         self.measures.retries += outcome.retries
-        step = Step(index=len(self.steps), instruction=instruction.text, chosen_by="instructor",
+        step = Step(index=len(self.steps), instruction=instruction.text, chosen_by=cur.chosen_by,
                     instructor=self.instructor, result=outcome.status, reason=outcome.reason,
                     state_before=before.to_dict(), state_after=perceive(self.world).to_dict(),
-                    retries=outcome.retries, sim_time=self.world.sim_time - sim0,
-                    wall_time=time.time() - started, started_at=started)
+                    retries=outcome.retries, sim_time=self.world.sim_time - cur.sim0,
+                    wall_time=time.time() - started, started_at=started, parent=cur.parent)
         self._store(step)
-        self._undo.append(_Done(snap, step))
+        self._undo.append(_Done(cur.snapshot, step))  # type: ignore[arg-type]
+        if self.matcher is not None and cur.chosen_by == "instructor":
+            self.matcher.observe(step.state_before, step.instruction)
         return CommandResult(instruction.text, outcome.status, outcome.reason, step, instruction)
+
+    # -- known subtasks: offered, selected, completed by the robot (seed 5.6) --------------------------
+    def suggestions(self) -> list[dict]:
+        """Known subtasks whose start matches the last instructions, most likely first."""
+        if self.matcher is None:
+            return []
+        return [s.to_json() for s in self.matcher.suggestions()]
+
+    def select(self, call: str, *, _counted: bool = False) -> CommandResult:
+        """Let the robot complete a known subtask (`fetch_put(blue disk, right peg)`); recorded as one call."""
+        if not _counted:
+            if self._current is not None:
+                self.measures.instructions += 1
+                return self._refuse(call, f"the robot is busy with '{self._current.instruction.text}'",
+                                    perceive(self.world), time.time())
+            self.measures.instructions += 1
+        policy = self.library_policy
+        try:
+            if policy is None:
+                raise KeyError("no subtasks are known yet (learn a task first)")
+            stack = [policy.root(), policy.frame_for_call(call)]
+        except KeyError as exc:
+            return self._refuse(call, str(exc).strip("'\""), perceive(self.world), time.time())
+        self.measures.valid += 1
+        self._selected = _Selected(policy, stack, stack[-1].call or call)
+        first = self._next_selected()
+        return first
+
+    def _next_selected(self) -> CommandResult:
+        sel = self._selected
+        assert sel is not None
+        state = perceive(self.world)
+        for _ in range(16):
+            choice = sel.policy.decide(state, sel.stack)
+            if choice.kind != "choice":
+                self._selected = None
+                return CommandResult(sel.call, "failed", f"{sel.call} does not know what to do here ({choice.kind});"
+                                     " continue with instructions")
+            if choice.action == "call":
+                sel.stack.append(sel.policy.frame_for_call(choice.text, sel.stack))
+                continue
+            if choice.action in ("return", "finish"):
+                sel.stack.pop()
+                if len(sel.stack) <= 1:
+                    self._selected = None
+                    if self.matcher is not None:
+                        self.matcher.reset()
+                    return CommandResult(sel.call, "success")
+                continue
+            instruction = parse(choice.text, self.world.scenario.lexicon())
+            result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
+            if result.status == "refused":
+                self._selected = None
+                return CommandResult(sel.call, "failed", f"{sel.call}: {result.reason}")
+            return CommandResult(sel.call, "running", None, None, instruction)
+        self._selected = None
+        return CommandResult(sel.call, "failed", f"{sel.call} nests too deep")
+
+    def _continue_selected(self, result: CommandResult) -> CommandResult:
+        sel = self._selected
+        assert sel is not None
+        if result.status != "success":
+            self._selected = None
+            return CommandResult(sel.call, result.status, result.reason, result.step)
+        return self._next_selected()
 
     def pause(self) -> None:
         """Halt the running instruction (its leaf's terminate runs) and hold."""
@@ -168,38 +284,40 @@ class TeachingSession:
         """Re-run the halted instruction from the snapshot taken before it."""
         self.runner.resume()
         if self._current is not None:
-            instruction, *_rest, snap = self._current
-            if snap is not None:
-                self.world.restore(snap)
-            self.runner.submit(instruction)
+            if self._current.snapshot is not None:
+                self.world.restore(self._current.snapshot)
+            self.runner.submit(self._current.instruction)
             self.runner.tick()
 
     def cancel(self) -> str | None:
         """Stop the running instruction and put the world back as it was before it (nothing recorded)."""
         if self._current is None:
             return None
-        instruction, *_rest, snap = self._current
+        cur = self._current
         if not self.runner.paused:
             self.runner.pause()
             self.runner.tick()
-        if snap is not None:
-            self.world.restore(snap)
+        if cur.snapshot is not None:
+            self.world.restore(cur.snapshot)
         self.runner.resume()
         self._current = None
-        return instruction.text
+        self._selected = None
+        return cur.instruction.text
 
-    def _refuse(self, text: str, reason: str, before, started: float) -> CommandResult:
-        self.measures.bad += 1
-        step = Step(index=len(self.steps), instruction=text, chosen_by="instructor", instructor=self.instructor,
+    def _refuse(self, text: str, reason: str, before, started: float, chosen_by: str = "instructor",
+                parent: str | None = None) -> CommandResult:
+        if chosen_by == "instructor":
+            self.measures.bad += 1
+        step = Step(index=len(self.steps), instruction=text, chosen_by=chosen_by, instructor=self.instructor,
                     result="refused", reason=reason, state_before=before.to_dict(), state_after=before.to_dict(),
-                    wall_time=time.time() - started, started_at=started)
+                    wall_time=time.time() - started, started_at=started, parent=parent)
         self._store(step)
         return CommandResult(text, "refused", reason, step)
 
     def undo(self) -> CommandResult:
         """Withdraw the newest executed step: the world and the record go back to before it."""
         if self._current is not None:
-            return CommandResult("undo", "refused", f"the robot is busy with '{self._current[0].text}'; undo"
+            return CommandResult("undo", "refused", f"the robot is busy with '{self._current.instruction.text}'; undo"
                                                     " after it has finished")
         if not self._undo:
             return CommandResult("undo", "refused", "nothing to undo: no instruction has been executed yet")

@@ -146,3 +146,45 @@ def test_stop_ends_autonomous_run_with_outcome_stopped(taught_library):
         assert c.wait_state(lambda s: s["mode"] == "idle", 5)
     finally:
         d.close()
+
+
+def test_known_subtask_is_offered_and_selected_during_a_demonstration(taught_library, tmp_path):
+    """Issue 6 (section 5.6): the daemon offers a known subtask; `select` lets the robot complete it."""
+    import shutil
+    lib = tmp_path / "lib"
+    shutil.copytree(taught_library, lib)
+    d = DaemonProcess(lib)
+    try:
+        c = d.client()
+        fb = c.feedback()
+        assert control(c, "start", "hanoi", "p30")["ok"]
+        offers = []
+        for text in ["move to blue disk", "pick up blue disk", "move to right peg"]:
+            verdict, msgs = instruct(c, text, "p30")
+            assert msgs[-1]["kind"] == "success"
+            got = get(fb, 2.0)
+            while got is not None and got["kind"] != "suggestions":
+                got = get(fb, 0.5)
+            offers.append(got)
+        assert offers[-1] is not None, "no suggestions after three matching instructions"
+        first = offers[-1]["data"]["suggestions"][0]
+        assert first["call"] == "fetch_put(blue disk, right peg)"
+        assert first["parameters"] == {"A": "blue disk", "B": "right peg"} and first["likelihood"] > 0
+        v = c.demonstration("select", name="fetch_put", args=["blue disk", "right peg"], timeout=30)
+        assert v["ok"], v
+        done = fb.wait(lambda m: m.get("ref") == v["id"] and m["kind"] in ("success", "error"), 60)
+        assert done["kind"] == "success"
+        state = c.wait_state(lambda s: s["running"] is None and s["state"]["blue disk"] == "right peg", 10)
+        assert state["state"]["right gripper"] == "empty"
+        v = c.demonstration("select", name="no_such_skill", args=["x"], timeout=30)
+        assert not v["ok"] and "fetch_put" in v["error"]
+        assert control(c, "finish")["ok"]
+    finally:
+        d.close()
+    from executive.session.learning import demonstrations
+    demo = [x for x in demonstrations(Library(lib), "hanoi") if x["instructor"] == "p30"][0]
+    texts = [t for _, t in demo["steps"]]
+    assert texts == ["move to blue disk", "pick up blue disk", "move to right peg", "fetch_put(blue disk, right peg)", "done"]
+    record = [r for r in Library(lib).demonstrations("hanoi") if r.instructor == "p30"][0]
+    inside = [s for s in record.steps if s.parent]
+    assert [s.instruction for s in inside] == ["put blue disk on right peg"] and inside[0].chosen_by == "subtask"
