@@ -88,6 +88,8 @@ class DemonstrationRequest(_Request):
     instructor: str | None = None
     name: str | None = None
     args: list[str] | None = None
+    #: with `start`: the world the demonstration begins in (object → fixture), as a script line's `initial`
+    initial: dict[str, str] | None = None
 
     @field_validator("task", "instructor", "name")
     @classmethod
@@ -100,6 +102,8 @@ class DemonstrationRequest(_Request):
             raise ValueError("field 'name' is required when action is 'select'")
         if self.action != "select" and (self.name is not None or self.args is not None):
             raise ValueError(f"fields 'name' and 'args' are only valid with action 'select', not {self.action!r}")
+        if self.action != "start" and self.initial is not None:
+            raise ValueError(f"field 'initial' is only valid with action 'start', not {self.action!r}")
         return self
 
 

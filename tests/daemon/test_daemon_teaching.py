@@ -126,3 +126,18 @@ def test_sigterm_shuts_down_cleanly(tmp_path):
         d.close()
     demo = Library(tmp_path / "lib").demonstrations("hanoi")[0]
     assert [s.instruction for s in demo.steps] == ["move to blue disk"]
+
+
+def test_demonstration_start_with_initial_and_busy_refusal(daemon):
+    c = daemon.client()
+    v = c.send("demonstration", {"action": "start", "task": "hanoi", "instructor": "p02",
+                                 "initial": {"blue disk": "middle peg"}}, timeout=30)
+    assert v["ok"], v
+    state = c.wait_state(lambda s: s["mode"] == "teach", 10)
+    assert state["state"]["blue disk"] == "middle peg"
+    bad = c.send("demonstration", {"action": "start", "task": "hanoi", "initial": {"blue disk": "moon"}}, timeout=30)
+    assert not bad["ok"] and "in progress" in bad["error"]
+    assert not c.send("demonstration", {"action": "undo", "initial": {}}, timeout=10)["ok"]
+    assert control(c, "abort")["ok"]
+    bad = c.send("demonstration", {"action": "start", "task": "hanoi", "initial": {"blue disk": "moon"}}, timeout=30)
+    assert not bad["ok"] and "moon" in bad["error"] and "right peg" in bad["error"]
