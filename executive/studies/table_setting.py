@@ -62,6 +62,24 @@ def expected_layout(style: str) -> dict[str, str]:
 
 
 SCRIPTS = {"all of a kind first": all_of_a_kind_first, "place by place": place_by_place}
+LAYOUTS = {"all of a kind first": BY_KIND_LAYOUT, "place by place": BY_PLACE_LAYOUT}
+KINDS = ("plate", "bowl", "cup", "silverware roll")
+
+
+def item_order(style: str) -> list[tuple[str, int]]:
+    """The order in which the style sets the 24 items (the same whatever the robot carries per trip)."""
+    if style == "all of a kind first":
+        return [(kind, i) for kind in KINDS for i in PLACEMATS]
+    return [(kind, i) for i in PLACEMATS for kind in KINDS]
+
+
+def one_at_a_time(style: str) -> list[str]:
+    """The style's order and layout, one item per trip: how the seed's instructors worked once the
+    robot knew `fetch` (fetch an item to its placemat, then put it down, section 6.4.2)."""
+    out = ["move to refrigerator", "open refrigerator", "close refrigerator"] if style == "place by place" else []
+    for kind, i in item_order(style):
+        out += carry([(kind, i)], LAYOUTS[style])
+    return out
 
 
 def script_line(style: str, instructor: str | None = None) -> str:
