@@ -250,7 +250,6 @@ def main(argv: list[str] | None = None) -> int:
     verdicts, acks = bench_link(args.n, args.warmup)
     daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
-    halt_floor = None
     floor = float(np.median(raw))
     print(f"Zenoh link latency on loopback ({os.cpu_count()} cores, zenoh-python, peer mode, two processes)")
     print(f"{'path':<44} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}")

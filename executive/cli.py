@@ -10,7 +10,7 @@ import importlib
 import os
 import sys
 
-from executive.errors import EXIT_FAILED, EXIT_HELP, EXIT_INPUT, EXIT_OK, InputError  # noqa: F401
+from executive.errors import EXIT_INPUT, InputError
 
 #: subcommand modules under executive.commands, in the order `--help` lists them
 COMMANDS = ("run", "demonstrate", "learn", "execute", "library", "show", "log", "snapshot", "skills",

@@ -12,7 +12,7 @@ import difflib
 import re
 from dataclasses import dataclass, field
 
-from executive.vocabulary import GRIPPERS, PUT_RELATIONS, VERBS, Instruction, SubtaskCall
+from executive.vocabulary import GRIPPERS, VERBS, Instruction, SubtaskCall
 
 #: synonyms a person may type → canonical verb
 VERB_SYNONYMS: dict[str, str] = {

@@ -66,3 +66,18 @@ def wait_result(client: LinkClient, ref: str, timeout: float, echo: bool = True,
                 print_feedback(msg, as_json=as_json)
             if msg["kind"] in ("success", "error", "done"):
                 return msg
+
+
+def one_shot(args, kind: str, payload: dict, done: str) -> int:
+    """Send one command, print the verdict; exit 0 when accepted, 4 when refused."""
+    from executive.errors import EXIT_FAILED
+    client = connect(args, subscribe=False)
+    try:
+        verdict = send(client, kind, payload, args.timeout)
+    finally:
+        client.close()
+    if not verdict["ok"]:
+        print(f"refused: {verdict['error']}", file=sys.stderr)
+        return EXIT_FAILED
+    print(f"{done}: accepted ({verdict['id']})")
+    return 0

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import tempfile
 
-from executive.errors import InputError
-
 
 def register(sub) -> None:
     p = sub.add_parser("demo", help="the main job: teach the Hanoi study over Zenoh, learn, run all 27 starts")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 from executive.commands.common import add_world_options, emit, make_world, open_library, parse_initial, scenario_arg
 from executive.errors import EXIT_FAILED, EXIT_HELP, InputError
 from executive.session.execution import ExecutionSession

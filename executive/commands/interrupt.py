@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import sys
-
-from executive.commands.clients import add_client_options, connect, send
-from executive.errors import EXIT_FAILED
+from executive.commands.clients import add_client_options, one_shot
 
 
 def register(sub) -> None:
@@ -16,13 +13,4 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    client = connect(args, subscribe=False)
-    try:
-        verdict = send(client, "interrupt", {"action": args.action, "instructor": args.instructor}, args.timeout)
-    finally:
-        client.close()
-    if not verdict["ok"]:
-        print(f"refused: {verdict['error']}", file=sys.stderr)
-        return EXIT_FAILED
-    print(f"{args.action}: accepted ({verdict['id']})")
-    return 0
+    return one_shot(args, "interrupt", {"action": args.action, "instructor": args.instructor}, args.action)

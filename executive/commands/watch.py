@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import queue
-import sys
-import threading
 
 from executive.commands.clients import add_client_options, connect, next_message, print_feedback
 

@@ -410,6 +410,7 @@ class World:
         self.robot.set_base(*snap.robot_base)
         for j, qj in enumerate(snap.robot_joints):
             p.resetJointState(self.robot.body, j, qj, physicsClientId=self.client)
+        self.robot.hold()  # restoring joints does not restore motor targets (DESIGN.md)
         self.held = dict(snap.held)
         self.robot_at = snap.robot_at
         self.sim_time = snap.sim_time

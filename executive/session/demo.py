@@ -9,7 +9,6 @@ robot, the library file for learning.
 from __future__ import annotations
 
 import json
-import os
 import signal
 import socket
 import subprocess

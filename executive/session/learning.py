@@ -100,22 +100,24 @@ def _replay(policy: HierarchicalPolicy, fixes: list[dict]) -> int:
     return applied
 
 
-def other_subtasks(library: Library, task: str) -> list[HierarchicalPolicy]:
-    """Policies of other tasks, whose subtasks a new task may reuse (life-long learning)."""
+def task_policies(library: Library, *, exclude: str | None = None) -> list[HierarchicalPolicy]:
+    """The shared hierarchical policy of every task in the library (but `exclude`)."""
     out = []
     for name in library.diagram_names(kind="task"):
-        if name == task:
-            continue
-        found = library.load_diagram(name)
-        if found is None:
+        if name == exclude:
             continue
         try:
-            policy = policy_from_json(found[1], name)
-        except ValueError:
+            policy = load_policy(library, name)
+        except (NothingToLearn, ValueError):
             continue
-        if isinstance(policy, HierarchicalPolicy) and policy.subtasks:
+        if isinstance(policy, HierarchicalPolicy):
             out.append(policy)
     return out
+
+
+def other_subtasks(library: Library, task: str) -> list[HierarchicalPolicy]:
+    """Policies of other tasks, whose subtasks a new task may reuse (life-long learning)."""
+    return [p for p in task_policies(library, exclude=task) if p.subtasks]
 
 
 def subtask_library(library: Library):
@@ -127,17 +129,9 @@ def subtask_library(library: Library):
     from executive.decision import InfluenceDiagram, SubtaskMatcher, learn
 
     known: dict = {}
-    for name in library.diagram_names(kind="task"):
-        found = library.load_diagram(name)
-        if found is None:
-            continue
-        try:
-            policy = policy_from_json(found[1], name)
-        except ValueError:
-            continue
-        if isinstance(policy, HierarchicalPolicy):
-            for sub, pair in policy.library().items():
-                known.setdefault(sub, pair)
+    for policy in task_policies(library):
+        for sub, pair in policy.library().items():
+            known.setdefault(sub, pair)
     if not known:
         return None, None
     root: InfluenceDiagram = learn([({}, "done")])

@@ -9,7 +9,7 @@ made the robot act, `bad` = commands refused (unknown words, failed precondition
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from executive.bt.tree import Runner
 from executive.hw.perception import perceive

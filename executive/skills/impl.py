@@ -15,7 +15,7 @@ from executive.hw import kitchen
 from executive.hw.motion import (Motion, Unreachable, pick_motion, place_motion, pour_motion, press_motion,
                                  route_motion, stroke_motion, wait_motion)
 from executive.language import duration_seconds
-from executive.skills.conditions import Bound, at_station
+from executive.skills.conditions import Bound
 
 
 def _empty(world) -> Motion:

@@ -1,6 +1,5 @@
 """The behaviour tree, tick by tick: statuses after each tick, pre-emption, the pause guard."""
 
-import py_trees
 import pytest
 from py_trees.common import Status
 

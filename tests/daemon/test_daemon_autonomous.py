@@ -1,6 +1,5 @@
 """Issue 4 acceptance 4 and 5: corrections and interrupts over Zenoh, the daemon a separate process."""
 
-import statistics
 import subprocess
 import sys
 import time

@@ -12,7 +12,7 @@ import sys
 import pytest
 
 from executive.memory import Library
-from executive.studies.hanoi import ALL_CODES, OPTIMAL_PATH, shortest_path
+from executive.studies.hanoi import ALL_CODES, OPTIMAL_PATH
 from executive.studies.hanoi_instructions import initial_for, script_line, study_script_lines
 
 ALTERNATIVE_SOLVED = ("LRM", "LRL", "LML")

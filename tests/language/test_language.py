@@ -2,7 +2,7 @@
 
 import pytest
 
-from executive.language import LanguageError, Lexicon, parse, parse_amount
+from executive.language import LanguageError, parse, parse_amount
 from executive.scenario import load_scenario
 
 HANOI = load_scenario("hanoi").lexicon()

@@ -1,7 +1,6 @@
 """Issue 2 acceptance 1, 2, 4, 6: Hanoi scripts on the real simulator, checked from PyBullet poses."""
 
 import numpy as np
-import pytest
 
 from executive.hw.world import Noise, World
 from executive.session.teaching import TeachingSession

@@ -1,7 +1,6 @@
 """Issue 2 acceptance 3: refused commands name the rule, leave the world untouched, count as bad."""
 
 import numpy as np
-import pytest
 
 from executive.hw.perception import perceive
 from executive.session.teaching import TeachingSession
@@ -73,4 +72,4 @@ def test_pick_up_needs_move_to_first(hanoi_world):
 
 def test_unknown_verb_names_closest(hanoi_world):
     s = session_on(hanoi_world)
-    r = assert_refused_untouched(s, hanoi_world, "pik up blue disk", "unknown verb", "pick up")
+    assert_refused_untouched(s, hanoi_world, "pik up blue disk", "unknown verb", "pick up")
