@@ -47,6 +47,7 @@ class Taught:
     sim_time: float = 0.0
     wall_time: float = 0.0
     record_id: str | None = None
+    plan: str = ""  # which of `plans(style)` the instructor followed
 
     def to_json(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -126,6 +127,29 @@ class SkillfulInstructor:
         return out
 
 
+def plans(style: str) -> dict[str, list[str]]:
+    """The ways an instructor of `style` can set the table: same order and layout, one or two items per trip."""
+    return {"one at a time": ts.one_at_a_time(style), "two at a time": ts.SCRIPTS[style]()}
+
+
+def cost(plan: list[str], subtasks: dict) -> int:
+    """Instructions the plan takes when every window a known subtask does is sent as one call."""
+    pos, n = 0, 0
+    while pos < len(plan):
+        found = _window_call(subtasks, plan, pos) if subtasks else None
+        pos += found[1] if found else 1
+        n += 1
+    return n
+
+
+def best_plan(style: str, subtasks: dict) -> tuple[str, list[str]]:
+    """The plan that asks least of the instructor with these known subtasks (ties: one at a time,
+    the seed's fetch-then-put)."""
+    options = plans(style)
+    name = min(options, key=lambda k: (cost(options[k], subtasks), k != "one at a time"))
+    return name, options[name]
+
+
 def demonstrate_risotto(library: Library, scripts=risotto.ALLOWED) -> LearnReport:
     """The library the table setting draws on: risotto demonstrated by a few scripted instructors, learned."""
     scenario = load_scenario("risotto")
@@ -143,19 +167,24 @@ def teach_table(library: Library | None, style: str, *, use_library: bool, instr
                 plan: list[str] | None = None, select_offers: bool = True) -> Taught:
     """One table-setting demonstration by a scripted instructor of `style`, recorded in `library`.
 
+    Without a `plan` the instructor takes the one of `plans(style)` that needs fewest instructions
+    with what the robot knows (without the library both need the same, 4 per item).
+
     `use_library`: the session offers and runs the library's subtasks (what the daemon does); the
     instructor uses them. Without it the same instructor sends the same plan as primitives.
     """
-    plan = plan if plan is not None else ts.one_at_a_time(style)
     who = instructor or style.replace(" ", "_")
     t0 = time.time()
     with World(load_scenario("table_setting")) as world:
         session = TeachingSession(world, library, task="table_setting", instructor=who, scenario="table_setting")
         if use_library and library is not None:
             session.matcher, session.library_policy = subtask_library(library)
+        known = session.matcher.subtasks if session.matcher is not None else {}
+        how, plan = ("given", plan) if plan is not None else best_plan(style, known)
         session.start()
         out = SkillfulInstructor(who, style, plan, select_offers=select_offers).teach(session)
     out.wall_time = time.time() - t0
+    out.plan = how
     return out
 
 
