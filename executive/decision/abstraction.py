@@ -11,6 +11,10 @@ fetch learned in the kitchen run in the dining room.
 
 Instructions are compared by their *head* (verb, relation, amount, gripper, which slots are
 filled; or a call's name and arity) and their *arguments* (object, reference; a call's args).
+A pour's amount is an argument too (head amount `AMOUNT_ARG`): the seed's fetch-and-pour is
+one skill whatever it pours (`fetch_pour(olive oil, sauce pan, 2 tbsp)`, Figure 6.12), so the
+amount becomes a parameter (`pour A into B C`). An amount names no object: it links no steps,
+has no feature of its own and is never a state value to relativise.
 """
 
 from __future__ import annotations
@@ -29,6 +33,16 @@ OTHER = "other"
 NOT_A_FEATURE = "n/a"  # a parameter bound to something with no feature of its own (a peg)
 DONE = "done"
 CALL_RE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*$")
+#: head amount of an instruction whose amount is its last argument (pours)
+AMOUNT_ARG = "#amount"
+AMOUNT_VERBS = ("pour",)
+_AMOUNT_TEXT = re.compile(r"^(?:all|\d+(?:\.\d+)?(?:/\d+)? (?:tbsp|cup)s?)$")
+_ABSTRACT_AMOUNT = re.compile(r"^(pour .+ into .+) ([A-Z])$")
+
+
+def is_amount(value: Any) -> bool:
+    """Whether a value is an amount (`2 tbsp`, `1/2 cup`, `all`), never an object's name."""
+    return isinstance(value, str) and bool(_AMOUNT_TEXT.match(value))
 
 Head = tuple  # ("i", verb, relation, amount, gripper, has_obj, has_ref) | ("c", name, arity)
 
@@ -48,14 +62,23 @@ class Token:
     def text(self) -> str:
         return render(self.head, self.args)
 
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The arguments that name things (a pour's amount does not)."""
+        return self.args[:-1] if self.head[0] == "i" and self.head[3] == AMOUNT_ARG else self.args
 
-def _restore_case(text: str, lowered: str | None) -> str | None:
-    """parse() lowercases; the library's names keep their case (`bin A`), so take them back from the text."""
+
+def _restore_case(text: str, lowered: str | None, start: int = 0) -> tuple[str | None, int]:
+    """parse() lowercases; the library's names keep their case (`bin A`), so take them back from the
+    text: the first whole-word occurrence at or after `start` (never inside the verb: `chop C`).
+    Returns the name and where the search for the next name starts."""
     if lowered is None:
-        return None
+        return None, start
     squeezed = re.sub(r"\s+", " ", text.strip())
-    i = squeezed.lower().find(lowered)
-    return squeezed[i:i + len(lowered)] if i >= 0 else lowered
+    m = re.compile(r"(?<![^ ])" + re.escape(lowered) + r"(?![^ ])").search(squeezed.lower(), start)
+    if m is None:
+        return lowered, start
+    return squeezed[m.start():m.end()], m.end()
 
 
 def tokenize(text: str) -> Token:
@@ -68,10 +91,24 @@ def tokenize(text: str) -> Token:
     try:
         ins = parse(text)
     except LanguageError as exc:
-        raise ValueError(f"not an instruction or subtask call: {text!r} ({exc})") from None
-    obj, ref = _restore_case(text, ins.obj), _restore_case(text, ins.ref)
+        m = _ABSTRACT_AMOUNT.match(re.sub(r"\s+", " ", text.strip()))
+        if m is None:
+            raise ValueError(f"not an instruction or subtask call: {text!r} ({exc})") from None
+        # an abstract pour whose amount is a parameter: `pour A into B C`
+        return _with_amount(tokenize(m.group(1) + " all"), m.group(2))
+    obj, end = _restore_case(text, ins.obj)
+    ref, _ = _restore_case(text, ins.ref, end)
     head = ("i", ins.verb, ins.relation, ins.amount, ins.gripper, obj is not None, ref is not None)
-    return Token(head, tuple(a for a in (obj, ref) if a is not None))
+    tok = Token(head, tuple(a for a in (obj, ref) if a is not None))
+    if ins.verb in AMOUNT_VERBS and ins.amount is not None:
+        return _with_amount(tok, ins.amount)
+    return tok
+
+
+def _with_amount(tok: Token, amount: str) -> Token:
+    h = tok.head
+    base = tok.args[:-1] if h[3] == AMOUNT_ARG else tok.args
+    return Token((h[0], h[1], h[2], AMOUNT_ARG, *h[4:]), (*base, amount))
 
 
 def render(head: Head, args: Sequence[str]) -> str:
@@ -81,6 +118,8 @@ def render(head: Head, args: Sequence[str]) -> str:
     it = iter(args)
     obj = next(it) if has_obj else None
     ref = next(it) if has_ref else None
+    if amount == AMOUNT_ARG:
+        amount = next(it)
     return Instruction(verb, obj, relation, ref, amount, gripper).text
 
 
@@ -104,12 +143,12 @@ def connected(tokens: Sequence[Token]) -> bool:
     acts on, where a step taken while carrying something (after `pick up A`, before `put A …`)
     also acts on what it carries — so `move to A, pick up A, move to B` (the seed's fetch) is one
     piece of work, while two unrelated actions that happen to follow each other are not."""
-    if not tokens or not any(t.args for t in tokens):
+    if not tokens or not any(t.names for t in tokens):
         return False
     held: set[str] = set()
     links: list[set[str]] = []
     for t in tokens:
-        links.append(set(t.args) | held)
+        links.append(set(t.names) | held)
         if t.head[:2] == ("i", "pick up"):
             held |= set(t.args[:1])
         elif t.head[:2] == ("i", "put"):
@@ -189,7 +228,7 @@ class Abstraction:
         return OTHER
 
     def relative(self, state: Mapping[str, Any], binding: Mapping[str, str]) -> dict[str, Any]:
-        inverse = {v: k for k, v in binding.items()}
+        inverse = {v: k for k, v in binding.items() if not is_amount(v)}
         out: dict[str, Any] = {}
         for p in self.param_features:
             name = binding.get(p)

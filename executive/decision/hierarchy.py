@@ -389,7 +389,7 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     seqs = [[_Item(s, tokenize(t)) for s, t in d.actions] for d in ds]
     finals = [d.steps[-1][0] if d.steps and d.steps[-1][1] == DONE else None for d in ds]
     tokens = [[it.token for it in seq] for seq in seqs]
-    entities = {a for toks in tokens for t in toks for a in t.args}
+    entities = {a for toks in tokens for t in toks for a in t.names}
 
     # which subtasks: known ones that occur or are called, plus the identified ones
     called = {t.head[1] for toks in tokens for t in toks if t.is_call}
@@ -426,7 +426,8 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     new_patterns: list[tuple[tuple[str, ...], tuple[str, ...]]] = []
     if identify:
         found = find_in_tokens([[it.token for it in seq] for seq in seqs], min_len, max_len, threshold,
-                               {n: len(st.flat) for n, st in subtasks.items()})
+                               {n: len(st.flat) for n, st in subtasks.items()},
+                               {n: (st.params, st.flat) for n, st in subtasks.items()})
         for c in sorted(found, key=lambda c: (c.length, c.pattern)):
             flat = _expand(c.pattern, subtasks)
             if flat in by_flat and by_flat[flat] in use:

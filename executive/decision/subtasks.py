@@ -2,10 +2,12 @@
 
 Algorithm 4.3 slides windows of 2 to 4 instructions over every demonstration and counts each
 action series together with its feature pattern (which roles repeat: `move to A, pick up A,
-move to B, put A on B`). A series counted more than `threshold` × N times (N: instructions in
-all demonstrations) is a candidate. Only *connected* series count: every step after the first
-is linked to the others through what it acts on or carries (abstraction.connected), so two
-unrelated actions that happen to follow each other are not a skill. Window lengths count
+move to B, put A on B`). A series counted (over all demonstrations) more than `threshold` × N
+times, N the length of one demonstration (the algorithm's D; the mean over the set), is a
+candidate. Only *connected* series count: every step after the first is linked to the others
+through what it acts on or carries (abstraction.connected), so two unrelated actions that
+happen to follow each other are not a skill; and only *whole* ones: a window that acts on
+something picked up before it is the tail of earlier work (count_windows). Window lengths count
 primitive instructions (a call of a known subtask counts as its length); N counts actions as
 instructed (a call is one).
 
@@ -103,13 +105,39 @@ def _token_lists(demos: Sequence[Demonstration]) -> list[list[Token]]:
     return [[tokenize(text) for _s, text in d.actions] for d in demos]
 
 
+def held_before(tokens: Sequence[Token], flats: Mapping[str, tuple[Sequence[str], Sequence[str]]] | None = None
+                ) -> list[frozenset[str]]:
+    """What the robot carries before each step: picked up earlier and not put down since (a call
+    of a known subtask acts as its primitive pattern, `flats`: name → (params, flat))."""
+    flats = flats or {}
+    held: set[str] = set()
+    out = []
+    for t in tokens:
+        out.append(frozenset(held))
+        steps = [t]
+        if t.is_call and t.head[1] in flats:
+            params, flat = flats[t.head[1]]
+            binding = dict(zip(params, t.args))
+            steps = [tokenize(substitute(x, binding)) for x in flat]
+        for st in steps:
+            if st.head[:2] == ("i", "pick up"):
+                held |= set(st.names[:1])
+            elif st.head[:2] == ("i", "put"):
+                held -= set(st.names[:1])
+    return out
+
+
 def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int],
-                  sizes: Mapping[str, int] | None = None) -> tuple[dict, dict]:
-    """C[pattern] and every occurrence (demonstration, start) of each connected pattern.
+                  sizes: Mapping[str, int] | None = None,
+                  flats: Mapping[str, tuple[Sequence[str], Sequence[str]]] | None = None) -> tuple[dict, dict]:
+    """C[pattern] and every occurrence (demonstration, start) of each connected, whole pattern.
 
     A window's length is counted in primitive instructions: a call of a known subtask counts as
     the instructions it stands for (`sizes`), so rewriting with known subtasks never lets a
-    window grow beyond what Algorithm 4.3 would have looked at.
+    window grow beyond what Algorithm 4.3 would have looked at. A window is *whole* when it does
+    not act on something picked up before it and still held (`pour A into B, move to C, put A
+    on C` after someone else's fetch): such a window is the tail of a piece of work that began
+    earlier, a shifted copy of the real skill, never a skill of its own.
     """
     lengths = sorted(set(lengths))
     lo, hi = lengths[0], lengths[-1]
@@ -119,12 +147,16 @@ def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int],
     params: dict[tuple[str, ...], tuple[str, ...]] = {}
     for di, toks in enumerate(tokens):
         width = [sizes.get(t.head[1], 1) if t.is_call else 1 for t in toks]
+        carried = held_before(toks, flats)
         for start in range(len(toks)):
             total = 0
+            before = carried[start]
             for end in range(start, len(toks)):
                 total += width[end]
                 if total > hi:
                     break
+                if before and before & set(toks[end].names):
+                    break  # this and every longer window touches work begun before it
                 if end == start or total < lo:
                     continue
                 window = toks[start:end + 1]
@@ -135,6 +167,15 @@ def count_windows(tokens: Sequence[Sequence[Token]], lengths: Iterable[int],
                 where[pattern].append((di, start))
                 params[pattern] = tuple(chr(ord("A") + i) for i in range(len(values)))
     return dict(counts), {"where": dict(where), "params": params}
+
+
+def demonstration_length(tokens: Sequence[Sequence[Token]]) -> float:
+    """Algorithm 4.3's N: the instructions of one demonstration of the task (the mean over the
+    set). Counts are pooled over all demonstrations, the bar is not: a skill the instructors
+    use a few times in every demonstration (risotto's three chops) is found however many
+    demonstrations there are, which is what Figure 6.12 shows from 31 instructors."""
+    demos = [t for t in tokens if t]
+    return sum(len(t) for t in demos) / len(demos) if demos else 0.0
 
 
 def _relation(span: tuple[int, int], inst: tuple[int, int]) -> str:
@@ -170,13 +211,14 @@ def find_subtasks(demos: Iterable[Any], min_len: int = 2, max_len: int = 4,
 
 
 def find_in_tokens(tokens: Sequence[Sequence[Token]], min_len: int = 2, max_len: int = 4,
-                   threshold: float = 0.1, sizes: Mapping[str, int] | None = None) -> list[Candidate]:
+                   threshold: float = 0.1, sizes: Mapping[str, int] | None = None,
+                   flats: Mapping[str, tuple[Sequence[str], Sequence[str]]] | None = None) -> list[Candidate]:
     """find_subtasks on sequences already tokenized (and possibly rewritten with known subtasks,
-    whose primitive lengths `sizes` gives). N counts actions as instructed: a call is one."""
-    n = sum(len(t) for t in tokens)
-    counts, info = count_windows(tokens, range(min_len, max_len + 1), sizes)
+    whose primitive lengths `sizes` and patterns `flats` give). N counts actions as instructed:
+    a call is one."""
+    counts, info = count_windows(tokens, range(min_len, max_len + 1), sizes, flats)
     where, params = info["where"], info["params"]
-    bar = threshold * n
+    bar = threshold * demonstration_length(tokens)
     pool = {p for p, c in counts.items() if c > bar}
     spans: dict[int, list[tuple[tuple[int, int], tuple[str, ...]]]] = defaultdict(list)
     primary: list[Candidate] = []

@@ -39,9 +39,16 @@ def warm_oil(style: Style) -> list[str]:
                                    "move to table", "put olive oil on table"]
 
 
+def chop(obj: str) -> list[str]:
+    """Figure 6.12's order: the food onto the board (fetch and put), then the knife (fetch, chop),
+    the knife back on the table; the food stays on the board."""
+    return (R.fetch(obj) + ["move to cutting board", f"put {obj} on cutting board"] + R.fetch("knife")
+            + ["move to cutting board", f"chop {obj}", "put knife on table"])
+
+
 def chopped_aside(obj: str) -> list[str]:
     """Chop `obj` and take its cup off the board, so the board is free for the next one."""
-    return R.chop(obj) + [f"pick up {obj}", f"put {obj} on table"]
+    return chop(obj) + [f"pick up {obj}", f"put {obj} on table"]
 
 
 def add_from_table(obj: str) -> list[str]:
@@ -56,7 +63,7 @@ def finals(style: Style, measured: bool) -> list[str]:
             out += ["move to bowl", "pick up bowl", "move to sauce pan", "pour bowl into sauce pan all",
                     "move to table", "put bowl on table"]
         elif what == "chives":
-            out += R.chop("chives") + R.add_chopped("chives")
+            out += chop("chives") + R.add_chopped("chives")
         else:
             out += R.fetch_pour("parmesan cheese", "sauce pan", "1/2 cup")
     return out + ["move to sauce pan", "pick up spoon", "stir sauce pan", "put spoon on stove"]
@@ -67,21 +74,21 @@ def script(style: Style) -> list[str]:
     out = list(style.extra)
     measured = style.start == "measure"
     if measured:
-        out += R.chop("chives") + ["pick up chives", "move to bowl", "pour chives into bowl all", "move to table",
+        out += chop("chives") + ["pick up chives", "move to bowl", "pour chives into bowl all", "move to table",
                                    "put chives on table"]
         out += R.fetch_pour("parmesan cheese", "bowl", "1/2 cup")
     early = {"chop mushrooms": ("mushrooms",), "chop all": ("mushrooms", "shallots")}.get(style.start, ())
     for obj in early:
         out += chopped_aside(obj)
     out += warm_oil(style)
-    out += add_from_table("mushrooms") if "mushrooms" in early else R.chop("mushrooms") + R.add_chopped("mushrooms")
+    out += add_from_table("mushrooms") if "mushrooms" in early else chop("mushrooms") + R.add_chopped("mushrooms")
     shallots_ready = "shallots" in early
     if style.shallots_while_cooking and not shallots_ready:
         out += chopped_aside("shallots")
         shallots_ready = True
     out += ["wait 5 min"] + R.set_aside_mushrooms()
     oil = R.fetch_pour("olive oil", "sauce pan", "1 tbsp")
-    shallots = add_from_table("shallots") if shallots_ready else R.chop("shallots") + R.add_chopped("shallots")
+    shallots = add_from_table("shallots") if shallots_ready else chop("shallots") + R.add_chopped("shallots")
     out += (shallots + oil) if style.oil_after_shallots else (oil + shallots)
     out += R.rice_and_wine() + R.broth()
     return out + finals(style, measured)
