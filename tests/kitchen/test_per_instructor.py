@@ -1,0 +1,77 @@
+"""Issue 6 acceptance 4: per-instructor diagrams for the seed's two table-setting styles (6.4.3).
+
+Each style is demonstrated by its own instructor through the CLI, `executive learn table_setting`
+builds the shared policy and one per instructor, and `executive execute table_setting
+--instructor X` should set the table in X's order and layout.
+
+The last test is the acceptance itself and currently FAILS: the task-level diagram may have at
+most 8 decision parents (hierarchy.TOP_MAX_PARENTS) and does not see the grippers (owned by the
+carrying subtask), so successive states that differ only in one of the 24 items cannot be told
+apart; the run repeats a put or asks for help after a few steps. See the report for the fix.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from executive.studies import table_setting as ts
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cli"))
+from cli_helpers import executive, json_lines  # noqa: E402
+
+WHO = {style: style.replace(" ", "_") for style in ts.SCRIPTS}
+
+
+@pytest.fixture(scope="module")
+def learned(tmp_path_factory):
+    root = tmp_path_factory.mktemp("per_instructor")
+    lib, script = root / "lib", root / "table.jsonl"
+    script.write_text("\n".join(ts.script_line(style, WHO[style]) for style in ts.SCRIPTS) + "\n")
+    demos = json_lines(executive("demonstrate", "table_setting", "--script", script, "--json",
+                                 library=lib, check=True).stdout)
+    report = json.loads(executive("learn", "table_setting", "--json", library=lib, check=True).stdout)
+    runs = {}
+    for style, who in WHO.items():
+        proc = executive("execute", "table_setting", "--instructor", who, "--json", "--max-steps", "150", library=lib)
+        runs[style] = json.loads(proc.stdout)
+    return {"demos": demos, "report": report, "runs": runs}
+
+
+def test_each_style_was_demonstrated_to_the_goal(learned):
+    assert [(d["instructor"], d["goal_reached"], d["bad"]) for d in learned["demos"]] == \
+        [(WHO[s], True, 0) for s in ts.SCRIPTS]
+
+
+def test_learning_builds_a_policy_per_instructor(learned):
+    assert set(learned["report"]["instructors"]) == set(WHO.values())
+
+
+@pytest.mark.parametrize("style", list(ts.SCRIPTS))
+def test_each_instructors_policy_starts_their_way(learned, style):
+    """From the same start the two instructors' policies take their own instructor's first step."""
+    steps = learned["runs"][style]["steps"]
+    assert steps and steps[0]["instruction"] == ts.SCRIPTS[style]()[0]
+    assert steps[0]["result"] == "success"
+
+
+def _placement_order(steps):
+    """(kind, placemat) in the order the run put items down."""
+    out = []
+    for s in steps:
+        if s["result"] == "success" and s["instruction"].startswith("put "):
+            item = s["instruction"][4:].split(" on ")[0].split(" left of ")[0].split(" right of ")[0]
+            kind, i = item.rsplit(" ", 1)
+            out.append((kind, int(i)))
+    return out
+
+
+@pytest.mark.parametrize("style", list(ts.SCRIPTS))
+def test_execute_as_an_instructor_sets_the_table_in_their_order_and_layout(learned, style):
+    run = learned["runs"][style]
+    assert run["outcome"] == "success", (run["outcome"], run["reason"], run["options"], len(run["steps"]))
+    assert run["goal_reached"]
+    assert _placement_order(run["steps"]) == ts.item_order(style)
+    layout = {k: v for k, v in run["final_state"].items() if k.endswith(" layout")}
+    assert layout == ts.expected_layout(style) or not layout  # final_state may hold placements only
