@@ -21,6 +21,8 @@ def run(args) -> int:
     seen = 0
     try:
         fb, st = client.feedback(), client.states()
+        import sys
+        print(f"watching l3d/{args.robot} feedback and state (Ctrl-C to stop)", file=sys.stderr, flush=True)
         while args.count == 0 or seen < args.count:
             msg = next_message(fb, 0.05)
             if msg is not None:

@@ -200,7 +200,8 @@ class Daemon:
                                          scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
             self.teach.matcher, self.teach.library_policy = subtask_library(self.library)
             rid = self.teach.start()
-            self.feedback("ack", rid, f"demonstration of {task} started", {"record": rid, "task": task})
+            self.feedback("ack", rid, f"ack: start a demonstration of {task}", {"record": rid, "task": task})
+            self.feedback("success", rid, f"demonstration {rid} of {task} started", {"record": rid, "task": task})
             return Verdict.accept(rid)  # type: ignore[arg-type]
         if self.teach is None:
             return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"

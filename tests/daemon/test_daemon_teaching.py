@@ -140,3 +140,31 @@ def test_demonstration_start_with_initial_and_busy_refusal(daemon):
     assert control(c, "abort")["ok"]
     bad = c.send("demonstration", {"action": "start", "task": "hanoi", "initial": {"blue disk": "moon"}}, timeout=30)
     assert not bad["ok"] and "moon" in bad["error"] and "right peg" in bad["error"]
+
+
+def test_cli_clients_teach_prompt_watch_interrupt(daemon):
+    import subprocess
+    import sys
+    c = daemon.client()  # waits until the daemon is up
+    base = [sys.executable, "-m", "executive"]
+    conn = ["--connect", daemon.endpoint, "--instructor", "p05"]
+    watch = subprocess.Popen(base + ["watch", "--count", "4", "--no-state", *conn], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    while "watching" not in watch.stderr.readline():  # subscribed: it will see everything from here on
+        assert watch.poll() is None
+    prompt = subprocess.run(base + ["teach", "hanoi", *conn], input=":start hanoi\nmove to blue disk\njump\n:finish\n",
+                            capture_output=True, text=True, timeout=120)
+    assert prompt.returncode == 0, prompt.stderr
+    assert "ack: move to blue disk" in prompt.stdout and "move to blue disk: success" in prompt.stdout
+    assert "refused: unknown verb" in prompt.stdout
+    out, _ = watch.communicate(timeout=60)
+    assert "ack" in out and "success" in out
+    one = subprocess.run(base + ["teach", "hanoi", "move to red disk", *conn], capture_output=True, text=True, timeout=120)
+    assert one.returncode == 0 and "success" in one.stdout
+    bad = subprocess.run(base + ["teach", "hanoi", "pick up red disk", *conn], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 4 and "only the top disk moves" in bad.stderr
+    nothing = subprocess.run(base + ["interrupt", "stop", *conn], capture_output=True, text=True, timeout=120)
+    assert nothing.returncode == 4 and "nothing is running" in nothing.stderr
+    gone = subprocess.run(base + ["teach", "hanoi", "done", "--connect", "tcp/127.0.0.1:1", "--timeout", "1"],
+                          capture_output=True, text=True, timeout=120)
+    assert gone.returncode == 2 and "no daemon" in gone.stderr
