@@ -213,6 +213,9 @@ class Abstraction:
     context: tuple[str, ...]  # non-object features the subtask reads (robot, grippers, ...)
     literals: frozenset = field(default_factory=frozenset)  # values that name no object
     prefixes: tuple[str, ...] = ()  # "at" in "at blue disk"
+    #: (P, Q): the state feature named "<P's name> <Q's name>" (`sauce pan olive oil`: how much of
+    #: A is in B) is seen as the feature "B A", so a pour knows it has poured whatever it pours
+    compounds: tuple[tuple[str, str], ...] = ()
 
     def value(self, v: Any, inverse: Mapping[str, str]) -> Any:
         if not isinstance(v, str):
@@ -240,17 +243,25 @@ class Abstraction:
             v = state.get(f)
             if v is not None:
                 out[f] = self.value(v, inverse)
+        for p, q in self.compounds:
+            if p in binding and q in binding:
+                v = state.get(f"{binding[p]} {binding[q]}")
+                out[f"{p} {q}"] = NOT_A_FEATURE if v is None else self.value(v, inverse)
         return out
 
     def to_dict(self) -> dict:
-        return {"params": list(self.params), "param_features": list(self.param_features),
-                "context": list(self.context), "literals": sorted(self.literals, key=lambda v: (type(v).__name__, v)),
-                "prefixes": list(self.prefixes)}
+        out = {"params": list(self.params), "param_features": list(self.param_features),
+               "context": list(self.context), "literals": sorted(self.literals, key=lambda v: (type(v).__name__, v)),
+               "prefixes": list(self.prefixes)}
+        if self.compounds:
+            out["compounds"] = [list(c) for c in self.compounds]
+        return out
 
     @classmethod
     def from_dict(cls, obj: Mapping) -> "Abstraction":
         return cls(tuple(obj["params"]), tuple(obj["param_features"]), tuple(obj["context"]),
-                   frozenset(obj["literals"]), tuple(obj["prefixes"]))
+                   frozenset(obj["literals"]), tuple(obj["prefixes"]),
+                   tuple(tuple(c) for c in obj.get("compounds", ())))
 
 
 def build_abstraction(params: Sequence[str], instances: Iterable[tuple[Sequence[Mapping], Mapping[str, str]]],
@@ -261,11 +272,17 @@ def build_abstraction(params: Sequence[str], instances: Iterable[tuple[Sequence[
     context: set[str] = set()
     literals: set = set()
     prefixes: set[str] = set()
+    compounds: set[tuple[str, str]] = set()
     for states, binding in instances:
+        named = [(p, n) for p, n in binding.items() if not is_amount(n)]
         for s in states:
             for p, name in binding.items():
                 if name in s:
                     pf.add(p)
+            for p, x in named:
+                for q, y in named:
+                    if p != q and f"{x} {y}" in s:
+                        compounds.add((p, q))
             for f, v in s.items():
                 if f in entities or v is None:
                     continue
@@ -280,4 +297,4 @@ def build_abstraction(params: Sequence[str], instances: Iterable[tuple[Sequence[
                     literals.add(v)
     order = {p: i for i, p in enumerate(params)}
     return Abstraction(tuple(params), tuple(sorted(pf, key=order.__getitem__)), tuple(sorted(context)),
-                       frozenset(literals), tuple(sorted(prefixes)))
+                       frozenset(literals), tuple(sorted(prefixes)), tuple(sorted(compounds)))

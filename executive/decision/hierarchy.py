@@ -62,7 +62,7 @@ class HierarchicalPolicy:
     """A task diagram plus subtask diagrams; implements the Decide node's policy interface."""
 
     def __init__(self, task: str, diagrams: Mapping[str, InfluenceDiagram], subtasks: Mapping[str, Subtask],
-                 hidden: Sequence[str] = (), instructor: str | None = None) -> None:
+                 hidden: Sequence[str] = (), instructor: str | None = None, whole: Sequence[str] = ()) -> None:
         if task in subtasks:
             raise ValueError(f"the task '{task}' and a subtask share a name")
         missing = [n for n in [task, *subtasks] if n not in diagrams]
@@ -73,6 +73,7 @@ class HierarchicalPolicy:
         self.subtasks: dict[str, Subtask] = dict(subtasks)
         self.hidden = tuple(hidden)
         self.instructor = instructor
+        self.whole = tuple(whole)  # features the task's `whole state` feature combines (learn_policy)
 
     # -- the interface the Decide node calls --------------------------------------------------
     def root(self) -> Frame:
@@ -81,7 +82,10 @@ class HierarchicalPolicy:
     def view(self, name: str, state: Mapping[str, Any], binding: Mapping[str, str] | None = None) -> dict:
         """What the diagram `name` sees of a concrete state under a binding."""
         if name == self.task:
-            return {f: v for f, v in state.items() if f not in self.hidden and v is not None}
+            out = {f: v for f, v in state.items() if f not in self.hidden and v is not None}
+            if self.whole:
+                out[WHOLE] = whole_value(state, self.whole)
+            return out
         return self.subtasks[name].view(state, binding or {})
 
     def decide(self, state: Mapping[str, Any], stack: Sequence[Frame]) -> Choice:
@@ -198,10 +202,13 @@ class HierarchicalPolicy:
 
     # -- serialisation ------------------------------------------------------------------------
     def to_dict(self) -> dict:
-        return {"format": FORMAT, "version": VERSION, "task": self.task, "instructor": self.instructor,
-                "hidden": list(self.hidden),
-                "subtasks": [self.subtasks[n].to_dict() for n in sorted(self.subtasks)],
-                "diagrams": {n: io.to_dict(d) for n, d in self.diagrams.items()}}
+        out = {"format": FORMAT, "version": VERSION, "task": self.task, "instructor": self.instructor,
+               "hidden": list(self.hidden),
+               "subtasks": [self.subtasks[n].to_dict() for n in sorted(self.subtasks)],
+               "diagrams": {n: io.to_dict(d) for n, d in self.diagrams.items()}}
+        if self.whole:
+            out["whole"] = list(self.whole)
+        return out
 
     def to_json(self) -> str:
         return _dumps(self.to_dict())
@@ -214,7 +221,7 @@ class HierarchicalPolicy:
             raise ValueError(f"hierarchical policy version {obj.get('version')!r} is not supported (this reads {VERSION})")
         subtasks = {s["name"]: Subtask.from_dict(s) for s in obj["subtasks"]}
         diagrams = {n: io.from_dict(d) for n, d in obj["diagrams"].items()}
-        return cls(obj["task"], diagrams, subtasks, obj["hidden"], obj.get("instructor"))
+        return cls(obj["task"], diagrams, subtasks, obj["hidden"], obj.get("instructor"), obj.get("whole", ()))
 
     @classmethod
     def from_json(cls, text: str) -> "HierarchicalPolicy":
@@ -231,12 +238,14 @@ class HierarchicalPolicy:
         for n, d in self.diagrams.items():
             meta = ({"kind": "task", "hidden": list(self.hidden), "instructor": self.instructor} if n == self.task
                     else {"kind": "subtask", "subtask": self.subtasks[n].to_dict()})
+            if n == self.task and self.whole:
+                meta["whole"] = list(self.whole)
             out[n] = _dumps({"format": PART_FORMAT, "version": VERSION, "name": n, "diagram": io.to_dict(d), **meta})
         return out
 
     @classmethod
     def from_parts(cls, parts: Mapping[str, str]) -> "HierarchicalPolicy":
-        task, hidden, instructor = None, (), None
+        task, hidden, instructor, whole = None, (), None, ()
         diagrams, subtasks = {}, {}
         for text in parts.values():
             obj = json.loads(text)
@@ -246,12 +255,12 @@ class HierarchicalPolicy:
             if obj["kind"] == "task":
                 if task is not None:
                     raise ValueError(f"two task diagrams: {task} and {obj['name']}")
-                task, hidden, instructor = obj["name"], obj["hidden"], obj.get("instructor")
+                task, hidden, instructor, whole = obj["name"], obj["hidden"], obj.get("instructor"), obj.get("whole", ())
             else:
                 subtasks[obj["name"]] = Subtask.from_dict(obj["subtask"])
         if task is None:
             raise ValueError("the parts hold no task diagram")
-        return cls(task, diagrams, subtasks, hidden, instructor)
+        return cls(task, diagrams, subtasks, hidden, instructor, whole)
 
     def __repr__(self) -> str:
         subs = ", ".join(s.signature for s in self.subtasks.values())
@@ -487,9 +496,48 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     feats = sorted({f for s, _o, _w in rows for f in s})
     top_parents = min(max(len(feats), 1), TOP_MAX_PARENTS) if max_parents is None else max_parents
     diagrams[task] = learn(rows, features=feats, max_parents=top_parents)
+    whole: tuple[str, ...] = ()
+    if _unreproduced(diagrams[task], rows) > 0:
+        # a long sequential task (risotto): no few features tell every demonstrated situation
+        # apart, so the task also sees the whole state as one feature (see whole_value)
+        whole = tuple(f for f in feats if len({repr(s.get(f)) for s, _o, _w in rows}) > 1)
+        rows = [({**s, WHOLE: whole_value(s, whole)}, o, w) for s, o, w in rows]
+        diagrams[task] = learn(rows, features=[WHOLE, *feats], max_parents=top_parents)
     used = _reachable(task, diagrams, subtasks)
     return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
-                              {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor)
+                              {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor, whole)
+
+
+WHOLE = "whole state"
+
+
+def whole_value(state: Mapping[str, Any], features: Sequence[str]) -> str:
+    """The task-level `whole state` feature: the values of the features that vary in the
+    demonstrations, as one text. Added only when the task's diagram, bounded to a few decision
+    parents, cannot reproduce its demonstrations: a recipe of sixty decisions is told apart by
+    what is in the pan, what is chopped, where things are and whether the rice was stirred all
+    together, and no small subset of those features does it (risotto: 8 parents leave 40% of the
+    demonstrated decisions unreproduced). With it, a state seen in a demonstration gets that
+    demonstration's choice, a state never seen is unknown (a help request), and a correction
+    changes the decision in exactly the corrected situation, so a corrected run repeats."""
+    return "; ".join(f"{f}={state.get(f)}" for f in features)
+
+
+def _unreproduced(d: InfluenceDiagram, rows: Sequence[tuple[dict, str, float]]) -> float:
+    """Demonstrated weight at views where the diagram's tied-best options differ from the
+    demonstrations' (the learner's reproduction constraint, checked on the result)."""
+    groups: dict[tuple, tuple[dict, dict[str, float]]] = {}
+    for s, o, w in rows:
+        key = tuple(sorted((f, repr(v)) for f, v in s.items()))
+        groups.setdefault(key, (s, defaultdict(float)))[1][o] += w
+    bad = 0.0
+    for s, opts in groups.values():
+        top = max(opts.values())
+        best = {o for o, w in opts.items() if w >= top - 1e-9}
+        dec = d.decide(s)
+        if set(dec.options) != best:
+            bad += sum(opts.values())
+    return bad
 
 
 def _reachable(task: str, diagrams: Mapping[str, InfluenceDiagram], subtasks: Mapping[str, Subtask]) -> set[str]:
