@@ -143,10 +143,10 @@ def cost(plan: list[str], subtasks: dict) -> int:
 
 
 def best_plan(style: str, subtasks: dict) -> tuple[str, list[str]]:
-    """The plan that asks least of the instructor with these known subtasks (ties: one at a time,
-    the seed's fetch-then-put)."""
+    """The plan that asks least of the instructor with these known subtasks (ties: two at a time,
+    the style's own script, so the baseline without a library is exactly `ts.SCRIPTS[style]`)."""
     options = plans(style)
-    name = min(options, key=lambda k: (cost(options[k], subtasks), k != "one at a time"))
+    name = min(options, key=lambda k: (cost(options[k], subtasks), k != "two at a time"))
     return name, options[name]
 
 
