@@ -135,7 +135,13 @@ class HierarchicalPolicy:
         every binding. Any option is accepted at any level (a primitive where the options were
         calls becomes a new option there); a call must name a known subtask with its arity.
         """
-        stack = self._deciding_stack(state, stack, wrong_text)
+        given = list(stack)
+        stack = self._deciding_stack(state, given, wrong_text)
+        if len(stack) > len(given) and not _fits(new_text, stack[-1].bound):
+            # the subtask was entered at this very decision and the correction is not a step of
+            # it (it acts on something the call was not given): the call itself was wrong
+            wrong_text = stack[len(given)].call
+            stack = given
         frame = stack[-1]
         binding = frame.bound
         new_text = new_text.strip()
@@ -265,6 +271,15 @@ class HierarchicalPolicy:
     def __repr__(self) -> str:
         subs = ", ".join(s.signature for s in self.subtasks.values())
         return f"HierarchicalPolicy({self.task!r}, subtasks=[{subs}])"
+
+
+def _fits(text: str, binding: Mapping[str, str]) -> bool:
+    """Whether a concrete option can be written over a frame's parameters (acts only on bound names)."""
+    text = text.strip()
+    if text == DONE:
+        return True
+    bound = set(binding.values())
+    return all(n in bound for n in tokenize(text).names)
 
 
 def rename_options(d: InfluenceDiagram, fn) -> InfluenceDiagram:

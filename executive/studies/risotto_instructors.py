@@ -122,3 +122,30 @@ def script_lines(n: int | None = None) -> list[str]:
     """JSON Lines for `executive demonstrate risotto --script`."""
     return [json.dumps({"task": "risotto", "instructor": who, "instructions": steps})
             for who, steps in instructors(n)]
+
+
+def record(library_dir: str, names: list[str] | None = None, *, task: str = "risotto") -> list[dict]:
+    """Teach the named instructors' demonstrations in fresh risotto worlds into the library at
+    `library_dir`, exactly as `executive demonstrate risotto --script` records them.
+    Returns one summary per demonstration (instructor, instructions, goal reached, seconds)."""
+    import time
+
+    from executive.hw.world import World
+    from executive.memory import Library
+    from executive.scenario import load_scenario
+    from executive.session.teaching import TeachingSession
+
+    scenario = load_scenario("risotto")
+    out = []
+    with Library(library_dir) as library:
+        for name in names or list(STYLES):
+            t0 = time.time()
+            with World(scenario) as world:
+                session = TeachingSession(world, library, task=task, instructor=name, scenario=scenario.name)
+                session.start()
+                results = [session.command(text) for text in script(STYLES[name])]
+                summary = session.finish()
+            out.append({"instructor": name, "instructions": len(results),
+                        "bad": sum(r.status != "success" for r in results),
+                        "goal_reached": summary["goal_reached"], "seconds": time.time() - t0})
+    return out
