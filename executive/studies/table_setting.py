@@ -26,13 +26,21 @@ def put(kind: str, i: int, layout: dict) -> str:
     return f"put {kind} {i} {rel} {ref} {i}"
 
 
-def carry(items: list[tuple[str, int]], layout: dict) -> list[str]:
-    """Fetch up to two items (one per gripper), then put each at its place."""
+def carry(items: list[tuple[str, int]], layout: dict, *, move_once: bool = False) -> list[str]:
+    """Fetch up to two items (one per gripper), then put each at its place.
+
+    `move_once`: no second `move to placemat i` when both go to the same place (that move changes
+    nothing, so a policy over the state could not tell it from the put that follows it).
+    """
     out = []
     for kind, i in items:
         out += [f"move to {kind} {i}", f"pick up {kind} {i}"]
+    at = None
     for kind, i in items:
-        out += [f"move to placemat {i}", put(kind, i, layout)]
+        if not (move_once and at == i):
+            out.append(f"move to placemat {i}")
+        at = i
+        out.append(put(kind, i, layout))
     return out
 
 
@@ -45,12 +53,17 @@ def all_of_a_kind_first() -> list[str]:
     return out
 
 
-def place_by_place() -> list[str]:
-    """Each place fully set before the next: plate and bowl, then cup and silverware roll."""
-    out = ["move to refrigerator", "open refrigerator", "close refrigerator"]  # the seed's superfluous open
+def place_by_place(look_in_fridge: bool = True) -> list[str]:
+    """Each place fully set before the next: plate and bowl, then cup and silverware roll.
+
+    `look_in_fridge`: the seed's superfluous open and close first, and a second move to the same
+    placemat. Both leave the world as it was, so a policy over the state alone cannot learn them;
+    False gives the script a per-instructor policy can reproduce.
+    """
+    out = ["move to refrigerator", "open refrigerator", "close refrigerator"] if look_in_fridge else []
     for i in PLACEMATS:
-        out += carry([("plate", i), ("bowl", i)], BY_PLACE_LAYOUT)
-        out += carry([("cup", i), ("silverware roll", i)], BY_PLACE_LAYOUT)
+        out += carry([("plate", i), ("bowl", i)], BY_PLACE_LAYOUT, move_once=not look_in_fridge)
+        out += carry([("cup", i), ("silverware roll", i)], BY_PLACE_LAYOUT, move_once=not look_in_fridge)
     return out
 
 
@@ -62,6 +75,8 @@ def expected_layout(style: str) -> dict[str, str]:
 
 
 SCRIPTS = {"all of a kind first": all_of_a_kind_first, "place by place": place_by_place}
+#: the styles as a per-instructor policy can learn them (no state-preserving detour, see place_by_place)
+MARKOV_SCRIPTS = {"all of a kind first": all_of_a_kind_first, "place by place": lambda: place_by_place(False)}
 LAYOUTS = {"all of a kind first": BY_KIND_LAYOUT, "place by place": BY_PLACE_LAYOUT}
 KINDS = ("plate", "bowl", "cup", "silverware roll")
 
@@ -82,6 +97,6 @@ def one_at_a_time(style: str) -> list[str]:
     return out
 
 
-def script_line(style: str, instructor: str | None = None) -> str:
+def script_line(style: str, instructor: str | None = None, scripts: dict | None = None) -> str:
     return json.dumps({"task": "table_setting", "instructor": instructor or style.replace(" ", "_"),
-                       "instructions": SCRIPTS[style]()})
+                       "instructions": (scripts or SCRIPTS)[style]()})

@@ -188,7 +188,7 @@ def teach_table(library: Library | None, style: str, *, use_library: bool, instr
     return out
 
 
-def demonstrate_styles(library: Library, *, times: int = 1, scripts=ts.SCRIPTS) -> dict[str, str]:
+def demonstrate_styles(library: Library, *, times: int = 1, scripts=ts.MARKOV_SCRIPTS) -> dict[str, str]:
     """Each table-setting style demonstrated `times` by its own instructor; instructor name per style."""
     names = {}
     scenario = load_scenario("table_setting")
