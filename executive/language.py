@@ -215,14 +215,25 @@ def _split_relation(rest: str, relations: tuple[str, ...]) -> tuple[str, str, st
     return rest[:idx], rel, rest[idx + len(rel) + 2:]
 
 
+def _call_argument(text: str, lex: Lexicon) -> str:
+    """A call argument is a world name or an amount (`fetch_pour(olive oil, sauce pan, 2 tbsp)`)."""
+    try:
+        return lex.canonical(text, "argument")
+    except LanguageError:
+        try:
+            return parse_amount(text)
+        except LanguageError:
+            pass
+        raise
+
+
 def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | SubtaskCall:
     """An instruction, or a subtask call `name(arg, arg)`."""
     m = _CALL_RE.match(text.strip())
     if m:
         args = tuple(a.strip() for a in m.group(2).split(",") if a.strip())
         lex = lexicon or Lexicon()
-        args = tuple(lex.canonical(a, "argument") for a in args)
-        return SubtaskCall(m.group(1), args)
+        return SubtaskCall(m.group(1), tuple(_call_argument(a, lex) for a in args))
     return parse(text, lexicon)
 
 

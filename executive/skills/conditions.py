@@ -57,7 +57,9 @@ def at_object(b: Bound) -> Verdict:
 
 
 def at_ref(b: Bound) -> Verdict:
-    return _at(b, b.ref)  # type: ignore[arg-type]
+    if b.ref is None:  # `put X down`: wherever the robot stands
+        return True, ""
+    return _at(b, b.ref)
 
 
 def not_held(b: Bound) -> Verdict:

@@ -75,3 +75,13 @@ def test_empty_and_trailing_words():
         parse("   ", HANOI)
     with pytest.raises(LanguageError):
         parse("done now", HANOI)
+
+
+def test_subtask_call_arguments_are_names_or_amounts():
+    from executive.language import parse_option
+    lex = load_scenario("hanoi").lexicon()
+    assert parse_option("fetch_put(Blue Disk, right peg)", lex).text == "fetch_put(blue disk, right peg)"
+    assert parse_option("fetch_pour(blue disk, right peg, 1/2 cup)", lex).text == "fetch_pour(blue disk, right peg, 1/2 cup)"
+    with pytest.raises(LanguageError) as err:
+        parse_option("fetch_put(unicorn, right peg)", lex)
+    assert "unicorn" in str(err.value) and "blue disk" in str(err.value)
