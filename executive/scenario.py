@@ -39,6 +39,22 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+class _Shaped(_Strict):
+    """A body with a `size` (every extent > 0) and a `colour` (a name or RGBA)."""
+
+    @field_validator("colour", mode="before", check_fields=False)
+    @classmethod
+    def _colour_value(cls, v: object) -> Colour:
+        return _colour(v)
+
+    @field_validator("size", check_fields=False)
+    @classmethod
+    def _positive(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if min(v) <= 0:
+            raise ValueError("every extent must be > 0 metres")
+        return v
+
+
 def _colour(value: object) -> Colour:
     if isinstance(value, str):
         if value not in NAMED_COLOURS:
@@ -64,7 +80,7 @@ ACCEPTS: dict[str, tuple[str, ...]] = {
 }
 
 
-class Fixture(_Strict):
+class Fixture(_Shaped):
     """Something that stays put: a table, a peg, a bin, a stove…"""
 
     name: str
@@ -79,24 +95,13 @@ class Fixture(_Strict):
     #: `left of`/`right of` (its +y is "left"). The body stays axis-aligned: give `size` in world axes.
     yaw: float = 0.0
 
-    @field_validator("colour", mode="before")
-    @classmethod
-    def _colour_value(cls, v: object) -> Colour:
-        return _colour(v)
-
-    @field_validator("size")
-    @classmethod
-    def _positive(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
-        if min(v) <= 0:
-            raise ValueError("every extent must be > 0 metres")
-        return v
 
     @property
     def accepts(self) -> tuple[str, ...]:
         return ACCEPTS[self.kind]
 
 
-class MovableObject(_Strict):
+class MovableObject(_Shaped):
     """Something the robot can pick up; `rank` orders sizes for stacking rules (larger = bigger)."""
 
     name: str
@@ -141,17 +146,6 @@ class MovableObject(_Strict):
         head, _, tail = self.name.rpartition(" ")
         return head if head and tail.isdigit() else self.name
 
-    @field_validator("colour", mode="before")
-    @classmethod
-    def _colour_value(cls, v: object) -> Colour:
-        return _colour(v)
-
-    @field_validator("size")
-    @classmethod
-    def _positive(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
-        if min(v) <= 0:
-            raise ValueError("every extent must be > 0 metres")
-        return v
 
 
 class Room(_Strict):

@@ -10,7 +10,7 @@ simulated time by the time the slice would take at the robot's speeds.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator, Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import pybullet as p
@@ -97,21 +97,7 @@ def _check(world: World, ignore: set[str], arm: str | None = None) -> None:
 # -- base -------------------------------------------------------------------------------------------
 def base_motion(world: World, target: tuple[float, float, float], *, ignore: set[str] = frozenset()) -> Motion:
     start = world.robot.base()
-    dist = math.hypot(target[0] - start[0], target[1] - start[1])
-    dyaw = _wrap(target[2] - start[2])
-    n = max(1, int(math.ceil(max(dist / BASE_SLICE, abs(dyaw) / 0.2))))
-
-    def slices() -> Generator[None, None, None]:
-        for i in range(1, n + 1):
-            f = i / n
-            world.robot.set_base(start[0] + f * (target[0] - start[0]), start[1] + f * (target[1] - start[1]),
-                                 start[2] + f * dyaw)
-            world.follow_held()
-            world.sim_time += dist / n / BASE_SPEED + abs(dyaw) / n / 0.6
-            _check(world, ignore)
-            yield
-
-    return Motion(world, slices(), f"base to ({target[0]:.2f}, {target[1]:.2f})")
+    return Motion(world, _base_slices(world, start, target, ignore), f"base to ({target[0]:.2f}, {target[1]:.2f})")
 
 
 def _wrap(a: float) -> float:
