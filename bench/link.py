@@ -12,6 +12,7 @@ The servers are this file run with --serve raw|link.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import itertools
 import json
 import os
@@ -160,19 +161,32 @@ DEFAULT_DAEMON = (f"{sys.executable} -m executive --library {tempfile.mkdtemp(pr
                   " run hanoi --listen {endpoint} --speed 0 --quiet")
 
 
-def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | None:
-    if not command:
-        return None
+@contextlib.contextmanager
+def daemon_client(command: str):
+    """The daemon command running on a free endpoint, and a client that has seen it come up."""
     ep = free_endpoint()
     proc = subprocess.Popen(shlex.split(command.format(endpoint=ep)))
     client = LinkClient("pr2", make_config("client", connect=ep))
     try:
         if not client.wait_for_daemon(60):
             raise SystemExit(f"the daemon ({command}) never came up")
-        assert client.demonstration("start", "hanoi", "bench")["ok"]
-        moves = itertools.cycle(["move to left peg", "move to right peg"])  # HOOK: valid in any Hanoi state
-        fb = client.feedback()
+        yield client
+    finally:
+        client.close()
+        proc.terminate()
+        proc.wait(60)
 
+
+MOVES = ("move to left peg", "move to right peg")  # valid in any Hanoi state
+
+
+def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | None:
+    if not command:
+        return None
+    with daemon_client(command) as client:
+        assert client.demonstration("start", "hanoi", "bench")["ok"]
+        moves = itertools.cycle(MOVES)
+        fb = client.feedback()
         out = []
         for i in range(n + warmup):
             t0 = time.perf_counter()
@@ -185,23 +199,14 @@ def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | N
             # not timed: let the move finish so the next instruction finds the robot idle
             fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)
         return np.array(out)
-    finally:
-        client.close()
-        proc.terminate()
-        proc.wait(60)
 
 
 def bench_daemon_interrupt(command: str | None, n: int) -> np.ndarray | None:
     """pause sent while a move is in motion -> the `state` message with mode paused and nothing running."""
     if not command:
         return None
-    ep = free_endpoint()
-    proc = subprocess.Popen(shlex.split(command.format(endpoint=ep).replace("--speed 0", "--speed 1")))
-    client = LinkClient("pr2", make_config("client", connect=ep))
-    try:
-        if not client.wait_for_daemon(60):
-            raise SystemExit(f"the daemon ({command}) never came up")
-        moves = itertools.cycle(["move to left peg", "move to right peg"])
+    with daemon_client(command.replace("--speed 0", "--speed 1")) as client:
+        moves = itertools.cycle(MOVES)
         fb, states = client.feedback(), client.states()
         out = []
         for _ in range(min(n, 40)):
@@ -216,10 +221,6 @@ def bench_daemon_interrupt(command: str | None, n: int) -> np.ndarray | None:
             assert client.interrupt("resume")["ok"]
             fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)
         return np.array(out)
-    finally:
-        client.close()
-        proc.terminate()
-        proc.wait(60)
 
 
 # ---- report -----------------------------------------------------------------------------------------

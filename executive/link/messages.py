@@ -42,30 +42,28 @@ def _non_blank(value: str | None) -> str | None:
     return value
 
 
-class InstructionRequest(_Request):
+class _Said(_Request):
+    """Something an instructor said: a non-blank text and who said it."""
+
+    text: str
+    instructor: str
+
+    @field_validator("text", "instructor")
+    @classmethod
+    def _filled(cls, v: str) -> str:
+        return _non_blank(v)
+
+
+class InstructionRequest(_Said):
     """One instruction of a demonstration (or a command to an idle robot)."""
 
     model_config = ConfigDict(json_schema_extra={"example": {"text": "pick up red disk", "instructor": "p01"}})
-    text: str
-    instructor: str
-
-    @field_validator("text", "instructor")
-    @classmethod
-    def _filled(cls, v: str) -> str:
-        return _non_blank(v)
 
 
-class CorrectionRequest(_Request):
+class CorrectionRequest(_Said):
     """An answer to a help request, or a replacement for the step just taken (Algorithm 4.1)."""
 
     model_config = ConfigDict(json_schema_extra={"example": {"text": "move to right peg", "instructor": "p01"}})
-    text: str
-    instructor: str
-
-    @field_validator("text", "instructor")
-    @classmethod
-    def _filled(cls, v: str) -> str:
-        return _non_blank(v)
 
 
 class InterruptRequest(_Request):
