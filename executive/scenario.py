@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 import os
 import tomllib
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Literal
 
@@ -18,7 +20,15 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from executive.language import Lexicon
 from executive.vocabulary import VERBS
 
-SCENARIO_DIR = Path(os.environ.get("EXECUTIVE_SCENARIOS", Path(__file__).resolve().parents[1] / "scenarios"))
+# The built-in scenarios ship inside the package (package data, found through importlib.resources) so a
+# plain `pip install .` carries them; EXECUTIVE_SCENARIOS points the lookup of bare names at another folder.
+_ENV_DIR = os.environ.get("EXECUTIVE_SCENARIOS")
+SCENARIO_DIR: Traversable = Path(_ENV_DIR) if _ENV_DIR else resources.files("executive") / "scenarios"
+
+
+def scenario_names() -> list[str]:
+    """The names a bare scenario argument may take (the .toml files in SCENARIO_DIR), sorted."""
+    return sorted(x.name[:-len(".toml")] for x in SCENARIO_DIR.iterdir() if x.name.endswith(".toml"))
 
 Colour = tuple[float, float, float, float]
 NAMED_COLOURS: dict[str, Colour] = {
@@ -320,26 +330,28 @@ class Scenario(_Strict):
         return placement
 
 
-def scenario_path(name_or_path: str) -> Path:
+def scenario_path(name_or_path: str) -> Traversable:
+    """A file path given on the command line wins if it exists; otherwise a bare name is a built-in scenario."""
     p = Path(name_or_path)
     if p.suffix and p.exists():
         return p
     candidate = SCENARIO_DIR / f"{name_or_path}.toml"
-    if candidate.exists():
+    if candidate.is_file():
         return candidate
     if p.exists():
         return p
-    known = sorted(x.stem for x in SCENARIO_DIR.glob("*.toml"))
+    known = scenario_names()
     raise ScenarioError(f"unknown scenario '{name_or_path}'; known scenarios: {', '.join(known)} (or a path to a .toml file)")
 
 
 def load_scenario(name_or_path: str) -> Scenario:
     path = scenario_path(name_or_path)
+    is_toml = path.name.endswith(".toml")
     try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh) if path.suffix == ".toml" else json.load(fh)
+        with path.open("rb") as fh:
+            data = tomllib.load(fh) if is_toml else json.load(fh)
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise ScenarioError(f"{path}: not valid {path.suffix[1:].upper()}: {exc}") from exc
+        raise ScenarioError(f"{path}: not valid {'TOML' if is_toml else 'JSON'}: {exc}") from exc
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
