@@ -25,7 +25,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from executive.decision import InfluenceDiagram, learn, structure_score  # noqa: E402
-from executive.studies import hanoi  # noqa: E402
+from studies import hanoi  # noqa: E402
 
 
 def synthetic_rows(seed: int = 0, n_features: int = 9, n: int = 2000):

@@ -2,7 +2,7 @@
 
     python bench/risotto_learning.py [--library DIR] [--quick]
 
-Records the twelve scripted instructors (executive.studies.risotto_instructors) in a fresh
+Records the twelve scripted instructors (studies.risotto_instructors) in a fresh
 library, learns as `executive learn risotto` does (`learn_task`: the shared policy and one per
 instructor; `--quick`: the shared one only), then for the shared policy and for each
 instructor's own policy: one autonomous run with the recipe corrector answering every help
@@ -26,8 +26,8 @@ from executive.memory import Library  # noqa: E402
 from executive.scenario import load_scenario  # noqa: E402
 from executive.session.execution import ExecutionSession  # noqa: E402
 from executive.session.learning import demonstrations, learn_task, load_policy, saver  # noqa: E402
-from executive.studies import risotto_instructors as RI  # noqa: E402
-from executive.studies.risotto_corrector import corrected_run  # noqa: E402
+from studies import risotto_instructors as RI  # noqa: E402
+from studies.risotto_corrector import corrected_run  # noqa: E402
 
 
 def run(scenario, policy, library, instructor=None) -> tuple[dict, float, float]:

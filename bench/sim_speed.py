@@ -12,13 +12,17 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
+from pathlib import Path
 
-from executive.hw.world import World
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
-from executive.studies import risotto, table_setting
-from executive.studies.hanoi_instructions import solving_script
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # studies/ lives at the repository root
+
+from executive.hw.world import World  # noqa: E402
+from executive.scenario import load_scenario  # noqa: E402
+from executive.session.teaching import TeachingSession  # noqa: E402
+from studies import risotto, table_setting  # noqa: E402
+from studies.hanoi_instructions import solving_script  # noqa: E402
 
 
 def box_sorting_sheet_1() -> list[str]:

@@ -11,18 +11,21 @@
 
 from __future__ import annotations
 
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-from executive.hw.perception import perceive
-from executive.hw.world import World
-from executive.memory import Library
-from executive.scenario import load_scenario
-from executive.session.execution import ExecutionSession
-from executive.session.learning import learn_task, load_policy
-from executive.studies import table_setting as ts
-from executive.studies import transfer
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # studies/ lives at the repository root
+
+from executive.hw.perception import perceive  # noqa: E402
+from executive.hw.world import World  # noqa: E402
+from executive.memory import Library  # noqa: E402
+from executive.scenario import load_scenario  # noqa: E402
+from executive.session.execution import ExecutionSession  # noqa: E402
+from executive.session.learning import learn_task, load_policy  # noqa: E402
+from studies import table_setting as ts  # noqa: E402
+from studies import transfer  # noqa: E402
 
 
 def transfer_table(library: Library) -> None:

@@ -20,8 +20,9 @@ from collections.abc import Callable
 from executive.link import LinkClient, make_config
 from executive.memory import Library
 from executive.session.learning import learn_task
-from executive.studies.hanoi import ALL_CODES, code_from_state, shortest_path
-from executive.studies.hanoi_instructions import disk_move, initial_for, study_script_lines
+from executive.session.hanoi_codes import (
+    ALL_CODES, SIZE, code_from_state, disk_move, initial_for, shortest_path, study_script_lines,
+)
 
 Say = Callable[[str], None]
 
@@ -66,7 +67,6 @@ def correction_for(help_data: dict) -> str:
 
 
 def _legal_pegs(state: dict, disk: str) -> list[str]:
-    from executive.studies.hanoi import SIZE
     pegs = []
     for peg in ("left peg", "middle peg", "right peg"):
         on = [d for d in SIZE if state.get(d) == peg]

@@ -9,7 +9,7 @@ from executive.hw.world import World
 from executive.scenario import load_scenario
 from executive.session.execution import ExecutionSession
 from executive.session.teaching import TeachingSession
-from executive.studies.hanoi_instructions import initial_for, study_script_lines
+from studies.hanoi_instructions import initial_for, study_script_lines
 
 import json
 

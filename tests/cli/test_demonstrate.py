@@ -2,7 +2,7 @@
 
 import json
 
-from executive.studies.hanoi_instructions import solving_script
+from studies.hanoi_instructions import solving_script
 
 from cli_helpers import executive, json_lines
 

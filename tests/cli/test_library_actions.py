@@ -2,7 +2,7 @@
 
 import json
 
-from executive.studies.hanoi_instructions import initial_for, study_script_lines
+from studies.hanoi_instructions import initial_for, study_script_lines
 
 from cli_helpers import executive, json_lines
 

@@ -7,7 +7,7 @@ import time
 import pytest
 
 from executive.memory import Library
-from executive.studies.hanoi_instructions import initial_for, solving_script, study_script_lines
+from studies.hanoi_instructions import initial_for, solving_script, study_script_lines
 
 from executive.session.demo import correction_for
 

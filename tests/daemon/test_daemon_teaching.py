@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from executive.memory import Library
-from executive.studies.hanoi_instructions import solving_script
+from studies.hanoi_instructions import solving_script
 
 from daemon_helpers import DaemonProcess, control, get, instruct, library_json
 

@@ -12,8 +12,8 @@ import sys
 import pytest
 
 from executive.memory import Library
-from executive.studies.hanoi import ALL_CODES, OPTIMAL_PATH
-from executive.studies.hanoi_instructions import initial_for, script_line, study_script_lines
+from studies.hanoi import ALL_CODES, OPTIMAL_PATH
+from studies.hanoi_instructions import initial_for, script_line, study_script_lines
 
 ALTERNATIVE_SOLVED = ("LRM", "LRL", "LML")
 
@@ -52,7 +52,7 @@ def test_identification_finds_the_four_step_disk_move(study):
 
 def test_the_table_through_the_tree_with_the_robot_at_home(study):
     lib, _ = study
-    from executive.studies.hanoi import code_from_state, study_demonstrations
+    from studies.hanoi import code_from_state, study_demonstrations
     seen = {code_from_state(state) for demo in study_demonstrations() for state, _ in demo}
     for code in ALL_CODES:
         rc, out = execute(lib, code)
@@ -70,7 +70,7 @@ def test_the_table_through_the_tree_with_the_robot_at_home(study):
 
 def path_of(code, steps):
     """The Hanoi codes a run passed through, from its `put` steps."""
-    from executive.studies.hanoi import code_from_state, state_from_code
+    from studies.hanoi import code_from_state, state_from_code
     state, path = state_from_code(code), [code]
     for s in steps:
         words = s["instruction"].split(" on ")
@@ -84,7 +84,7 @@ def test_repair_demonstrations_then_all_27_solved(study, tmp_path):
     """One repair demonstration from each bad state (helper's rule: from the ambiguous state the first
     tied option, so the repair breaks the tie rather than adding a third choice; otherwise the shortest
     way to a solved state, then as the robot would), taught with `executive demonstrate`, then relearn."""
-    from executive.studies.hanoi_symbolic import repair_paths
+    from studies.hanoi_symbolic import repair_paths
     lib, _ = study
     outcomes = {}
     for code in ALL_CODES:

@@ -6,7 +6,7 @@ import pytest
 from decision_helpers import fetch_rows
 
 from executive.decision import learn
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 
 def test_extra_state_keys_are_ignored():

@@ -3,7 +3,7 @@
 import pytest
 
 from executive.decision import learn
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 SEEN = set(h.OPTIMAL_PATH) | {"LLM", "LRM", "LRL", "LML"}
 

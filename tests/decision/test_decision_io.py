@@ -6,7 +6,7 @@ import pytest
 from decision_helpers import fetch_rows, load_pyagrum_id, pyagrum_solve, random_diagram
 
 from executive.decision import InfluenceDiagram, learn
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 
 @pytest.mark.parametrize("rows", [h.study_rows(), fetch_rows(2)], ids=["hanoi", "fetch"])

@@ -3,7 +3,7 @@
 from decision_helpers import fetch_rows
 
 from executive.decision import Matcher, learn
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 
 def _box_sorting_rows():

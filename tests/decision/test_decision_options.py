@@ -7,7 +7,7 @@ from decision_helpers import fetch_rows
 
 from executive.decision import learn
 from executive.decision.scores import bdeu
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 
 def test_bdeu_learns_policies_that_reproduce_the_demonstrations():

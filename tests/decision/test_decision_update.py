@@ -5,7 +5,7 @@ import time
 from decision_helpers import fetch_rows
 
 from executive.decision import learn
-from executive.studies import hanoi as h
+from studies import hanoi as h
 
 
 def _decisions(d, states):

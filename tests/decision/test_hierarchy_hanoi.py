@@ -8,8 +8,8 @@ the disk-move subtask, so the table of section 6.1.4 must hold.
 import pytest
 
 from executive.decision import HierarchicalPolicy, learn_policy
-from executive.studies import hanoi as h
-from executive.studies.hanoi_symbolic import demonstration, repair_paths, run_policy, study_demonstrations
+from studies import hanoi as h
+from studies.hanoi_symbolic import demonstration, repair_paths, run_policy, study_demonstrations
 
 SEEN = set(h.OPTIMAL_PATH) | {"LRM", "LRL", "LML"}
 
@@ -58,7 +58,7 @@ def test_never_demonstrated_states_are_unknown_before_any_step(outcomes, start):
 
 
 def test_inside_a_move_the_subtask_decides_concrete_instructions(policy):
-    from executive.studies.hanoi_symbolic import initial_state
+    from studies.hanoi_symbolic import initial_state
     stack = [policy.root()]
     s = initial_state("LLL")
     c = policy.decide(s, stack)
@@ -85,7 +85,7 @@ def test_one_repair_demonstration_from_each_bad_state_then_relearning_solves_all
 
 def test_corrections_at_the_ambiguous_state_answer_it_online(policy):
     p = HierarchicalPolicy.from_json(policy.to_json())
-    from executive.studies.hanoi_symbolic import initial_state
+    from studies.hanoi_symbolic import initial_state
     changed = p.correct(initial_state("LLM"), [p.root()], "fetch_put(green disk, right peg)")
     assert changed == ["hanoi"]
     assert run_policy(p, "LLM")["outcome"] == "solved"

@@ -4,8 +4,8 @@ rename/save/load, per-instructor weighting and skill suggestions during a demons
 import pytest
 
 from executive.decision import HierarchicalPolicy, SubtaskMatcher, learn_policy
-from executive.studies import symbolic_world as w
-from executive.studies.hanoi_symbolic import initial_state, study_demonstrations
+from studies import symbolic_world as w
+from studies.hanoi_symbolic import initial_state, study_demonstrations
 
 
 @pytest.fixture(scope="module")
@@ -111,7 +111,7 @@ def test_a_renamed_subtask_is_offered_in_another_tasks_demonstration_within_thre
     m = SubtaskMatcher(library)
     s = initial_state("LLL")
     steps = [(s, "move to green disk")]
-    from executive.studies.hanoi_symbolic import apply
+    from studies.hanoi_symbolic import apply
     m.observe(*steps[0])
     assert m.suggestions() == []  # the peg is not known yet
     s2 = apply(s, "move to blue disk")

@@ -5,8 +5,8 @@ import pytest
 from executive.decision import find_subtasks, histogram
 from executive.decision.abstraction import connected, tokenize
 from executive.decision.naming import check_name, generate_name
-from executive.studies import symbolic_world as w
-from executive.studies.hanoi_symbolic import study_demonstrations
+from studies import symbolic_world as w
+from studies.hanoi_symbolic import study_demonstrations
 
 DISK_MOVE = ("move to A", "pick up A", "move to B", "put A on B")
 

@@ -5,7 +5,7 @@ import os
 import subprocess
 import sys
 
-from executive.studies import risotto, table_setting
+from studies import risotto, table_setting
 
 
 def executive(*args, library):

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from executive.studies import table_setting as ts
+from studies import table_setting as ts
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cli"))
 from cli_helpers import executive, json_lines  # noqa: E402

@@ -16,8 +16,8 @@ from executive.hw.world import World
 from executive.memory import Library
 from executive.session.execution import ExecutionSession
 from executive.session.learning import demonstrations, load_policy, saver
-from executive.studies import risotto_instructors as RI
-from executive.studies.risotto_corrector import RecipeCorrector, corrected_run
+from studies import risotto_instructors as RI
+from studies.risotto_corrector import RecipeCorrector, corrected_run
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,7 @@ import pytest
 from executive.hw import kitchen as K
 from executive.hw.perception import perceive
 from executive.hw.world import World
-from executive.studies import risotto
+from studies import risotto
 
 from kitchen_helpers import run_script
 

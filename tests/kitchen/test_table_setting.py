@@ -6,7 +6,7 @@ import pytest
 
 from executive.hw.perception import perceive
 from executive.hw.world import World
-from executive.studies import table_setting as ts
+from studies import table_setting as ts
 
 from kitchen_helpers import run_script
 

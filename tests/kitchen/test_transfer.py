@@ -19,9 +19,9 @@ from executive.hw.world import World
 from executive.memory import Library
 from executive.session.learning import load_policy, subtask_library
 from executive.session.teaching import TeachingSession
-from executive.studies import table_setting as ts
-from executive.studies import transfer
-from executive.studies.hanoi_instructions import study_script_lines
+from studies import table_setting as ts
+from studies import transfer
+from studies.hanoi_instructions import study_script_lines
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cli"))
 from cli_helpers import executive  # noqa: E402

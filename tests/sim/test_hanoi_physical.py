@@ -4,7 +4,7 @@ import numpy as np
 
 from executive.hw.world import Noise, World
 from executive.session.teaching import TeachingSession
-from executive.studies.hanoi_instructions import solving_script
+from studies.hanoi_instructions import solving_script
 
 DISKS = ("red disk", "green disk", "blue disk")  # bottom to top when solved
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 
-from executive.studies import risotto as R
+from studies import risotto as R
 
 FINALS = ("mushrooms", "chives", "parmesan cheese")
 

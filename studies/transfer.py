@@ -25,8 +25,8 @@ from executive.memory import Library
 from executive.scenario import load_scenario
 from executive.session.learning import LearnReport, learn_task, subtask_library
 from executive.session.teaching import TeachingSession
-from executive.studies import risotto
-from executive.studies import table_setting as ts
+from studies import risotto
+from studies import table_setting as ts
 
 
 @dataclass

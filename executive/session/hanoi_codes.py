@@ -1,13 +1,18 @@
-"""Towers of Hanoi at the level of disk moves: the study of seed section 6.1.4.
+"""The Towers of Hanoi facts that `executive demo hanoi` ships with: state codes, shortest paths and
+the 20 study demonstrations of seed section 6.1.4 as instruction scripts.
 
-A state maps each disk to its peg; a code such as "LMR" lists the pegs of (red, green, blue).
-Blue is the smallest disk and red the largest (the optimal path moves blue first).
-A demonstration is built from any path of codes, so the instruction-level variant can reuse
-the same paths with four robot instructions per disk move.
+A state maps each disk to its peg; a code such as "LMR" lists the pegs (L = left, M = middle,
+R = right) of the red, green and blue disk, in that order: "LLL" has every disk on the left peg
+(the start), "RRR" every disk on the right peg (the goal). Red is the largest disk, blue the
+smallest (the optimal path moves blue first).
+
+This is the product's copy; the study generators at the repository root (`studies/hanoi.py`,
+`studies/hanoi_instructions.py`) import it rather than repeat it.
 """
 
 from __future__ import annotations
 
+import json
 from collections import deque
 from collections.abc import Mapping, Sequence
 from itertools import product
@@ -28,7 +33,10 @@ BACKTRACK_PATH: tuple[str, ...] = ("LLL", "LLM") + OPTIMAL_PATH
 
 ALL_CODES: tuple[str, ...] = tuple("".join(c) for c in product("LMR", repeat=3))
 
-Demonstration = list[tuple[dict[str, str], str]]
+#: One line a person reads before the demo's tables of codes.
+CODE_LEGEND = ("state codes: one letter per disk, in the order red (largest), green, blue (smallest); "
+               "L/M/R = left/middle/right peg. LLL = all disks on the left peg (the start), "
+               "RRR = all on the right peg (the goal), LMR = red left, green middle, blue right.")
 
 
 def state_from_code(code: str) -> dict[str, str]:
@@ -80,34 +88,6 @@ def apply_move(state: Mapping[str, str], option: str) -> dict[str, str]:
     raise AssertionError("unreachable")
 
 
-def move_between(a: str, b: str) -> str:
-    """The disk move that turns code a into code b (exactly one disk changes, legally)."""
-    sa = state_from_code(a)
-    for option in legal_moves(sa):
-        if code_from_state(apply_move(sa, option)) == b:
-            return option
-    raise ValueError(f"no single legal move goes from {a} to {b}")
-
-
-def demonstration(path: Sequence[str]) -> Demonstration:
-    """(state, move) for each step of the path, then (last state, "done")."""
-    demo = [(state_from_code(a), move_between(a, b)) for a, b in zip(path, path[1:])]
-    demo.append((state_from_code(path[-1]), DONE))
-    return demo
-
-
-def study_demonstrations() -> list[Demonstration]:
-    """The 20 demonstrations: 18 optimal, the detour as the 7th, the backtrack as the 14th."""
-    paths = [OPTIMAL_PATH] * 20
-    paths[6] = DETOUR_PATH
-    paths[13] = BACKTRACK_PATH
-    return [demonstration(p) for p in paths]
-
-
-def study_rows() -> list[tuple[dict[str, str], str]]:
-    return [row for demo in study_demonstrations() for row in demo]
-
-
 def shortest_path(start: str, goal: str = GOAL) -> list[str]:
     """Breadth-first shortest path in the 27-state graph (first legal move wins ties)."""
     prev: dict[str, str | None] = {start: None}
@@ -123,33 +103,51 @@ def shortest_path(start: str, goal: str = GOAL) -> list[str]:
                 prev[nxt] = code
                 queue.append(nxt)
     path = [goal]
-    while prev[path[-1]] is not None:
-        path.append(prev[path[-1]])  # type: ignore[arg-type]
+    while (before := prev[path[-1]]) is not None:
+        path.append(before)
     return path[::-1]
 
 
-def solve_with(diagram: Any, start: str | Mapping[str, str], max_moves: int = 30) -> tuple[str, list[str]]:
-    """Play the diagram's decisions from `start`.
+def study_paths() -> list[tuple[str, ...]]:
+    """The 20 demonstrations' paths: 18 optimal, the detour as the 7th, the backtrack as the 14th."""
+    paths = [OPTIMAL_PATH] * 20
+    paths[6] = DETOUR_PATH
+    paths[13] = BACKTRACK_PATH
+    return paths
 
-    Returns (outcome, path of codes): "solved" (done at the goal), "ambiguous" or
-    "unknown_state" (the diagram asked for help at the path's last state), "loop" (a state
-    repeated or max_moves reached) or "failed" (an illegal move, or done away from the goal).
-    """
-    code = start if isinstance(start, str) else code_from_state(start)
-    state = state_from_code(code)
-    path = [code]
-    for _ in range(max_moves + 1):
-        d = diagram.decide(state)
-        if d.kind != "choice":
-            return d.kind, path
-        if d.option == DONE:
-            return ("solved" if path[-1] == GOAL else "failed"), path
-        if d.option not in legal_moves(state):
-            return "failed", path
-        state = apply_move(state, d.option)
-        code = code_from_state(state)
-        if code in path:
-            path.append(code)
-            return "loop", path
-        path.append(code)
-    return "loop", path
+
+# -- the robot's instructions: four per disk move (seed section 6.1) ------------------------------
+
+def disk_move(before: str, after: str) -> tuple[str, str]:
+    """(disk, peg) of the single move between two Hanoi codes."""
+    a, b = state_from_code(before), state_from_code(after)
+    moved = [d for d in a if a[d] != b[d]]
+    if len(moved) != 1:
+        raise ValueError(f"{before} → {after} is not a single disk move")
+    return moved[0], b[moved[0]]
+
+
+def instructions_for_move(disk: str, peg: str) -> list[str]:
+    return [f"move to {disk}", f"pick up {disk}", f"move to {peg}", f"put {disk} on {peg}"]
+
+
+def instructions_for_path(path: Sequence[str]) -> list[str]:
+    out: list[str] = []
+    for before, after in zip(path, path[1:]):
+        out += instructions_for_move(*disk_move(before, after))
+    return out
+
+
+def initial_for(code: str) -> dict[str, str]:
+    return state_from_code(code)
+
+
+def script_line(path: Sequence[str], instructor: str, task: str = "hanoi") -> str:
+    """One JSON Lines demonstration for `executive demonstrate hanoi --script`."""
+    return json.dumps({"task": task, "instructor": instructor, "initial": initial_for(path[0]),
+                       "instructions": instructions_for_path(path)})
+
+
+def study_script_lines() -> list[str]:
+    """The 20 study demonstrations of section 6.1.4 as script lines (instructors p01…p20)."""
+    return [script_line(path, f"p{i:02d}") for i, path in enumerate(study_paths(), start=1)]

@@ -293,12 +293,23 @@ def corrected_run(session, corrector: RecipeCorrector | None = None, *, max_corr
     corrector = corrector or RecipeCorrector()
     fixes: list[dict] = []
     checked = 0
+    # The state a help request was raised in, as the help feedback carries it (protocol `help` data),
+    # not read from the session's internals.
+    asked: dict[str, Any] = {}
+    notify = session.notify
+
+    def on_feedback(kind: str, text: str, data: dict) -> None:
+        if kind == "help":
+            asked["state"] = data.get("state") or {}
+        notify(kind, text, data)
+
+    session.notify = on_feedback
     if session.record_id is None and getattr(session, "initial_state", None) is None:
         session.start()
     for _ in range(max_ticks):
         outcome = session.tick()
         if session.waiting:
-            state = session._help_state or {}
+            state = asked.get("state", {})
             answer = corrector.answer(state)
             fixes.append({"kind": "help", "reason": session.decide.help.kind if session.decide.help else None,
                           "answer": answer, "step": len(session.steps)})
@@ -320,5 +331,6 @@ def corrected_run(session, corrector: RecipeCorrector | None = None, *, max_corr
                 checked = len(session.steps)
         if len(fixes) > max_corrections or (outcome != "running" and not session.waiting):
             break
+    session.notify = notify
     return {"outcome": session.result.outcome, "reason": session.result.reason, "corrections": fixes,
             "steps": len(session.steps), "goal_reached": session.world.goal_reached()}

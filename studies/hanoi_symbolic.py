@@ -14,8 +14,8 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from executive.language import parse
-from executive.studies import hanoi as h
-from executive.studies.hanoi_instructions import instructions_for_path
+from studies import hanoi as h
+from studies.hanoi_instructions import instructions_for_path
 
 GRIPPERS = ("right gripper", "left gripper")  # a free one: right first, as the robot does
 HOME = "home"
