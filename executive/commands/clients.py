@@ -22,7 +22,10 @@ def connect(args, subscribe: bool = True) -> LinkClient:
         config = config_from_args(args, "client")
     except ConfigError as exc:
         raise InputError(str(exc)) from exc
-    client = LinkClient(args.robot, config, subscribe=subscribe)
+    try:  # commands go to the instructor's own key (l3d/<robot>/<kind>/<instructor>), as a secure deployment needs
+        client = LinkClient(args.robot, config, subscribe=subscribe, instructor=getattr(args, "instructor", None))
+    except ValueError as exc:
+        raise InputError(f"--instructor: {exc}") from exc
     if not client.wait_for_daemon(args.timeout):
         client.close()
         raise InputError(f"no daemon for robot '{args.robot}' answered within {args.timeout} s; start one with"

@@ -18,7 +18,7 @@ from typing import Any
 import zenoh
 
 from executive.link.config import make_config
-from executive.link.keys import DEFAULT_ROBOT, Keys
+from executive.link.keys import DEFAULT_ROBOT, Keys, check_instructor
 
 log = logging.getLogger("executive.link")
 _JSON = zenoh.Encoding.APPLICATION_JSON
@@ -93,8 +93,11 @@ class LinkClient:
     """A session to one robot's daemon: commands, feedback and state, and the daemon's liveliness."""
 
     def __init__(self, robot: str = DEFAULT_ROBOT, config: zenoh.Config | None = None, *,
-                 subscribe: bool = True) -> None:
+                 subscribe: bool = True, instructor: str | None = None) -> None:
         self.keys = Keys(robot)
+        #: who this client commands as: with a name, every command goes to the instructor's own key
+        #: `l3d/<robot>/<kind>/<instructor>` (the one an access-control policy grants them)
+        self.instructor = check_instructor(instructor) if instructor is not None else None
         self._session = zenoh.open(config if config is not None else make_config("client"))
         self._alive = False
         self._alive_changed = threading.Condition()
@@ -133,9 +136,14 @@ class LinkClient:
             return self._alive_changed.wait_for(lambda: not self._alive, timeout)
 
     # ---- commands ----------------------------------------------------------------------------------
-    def send(self, kind: str, payload: Mapping[str, Any] | bytes | str, timeout: float = 5.0) -> Message:
-        """The daemon's verdict `{"ok", "id", "error"}` for one command; NoReply if nobody answers."""
-        key = self.keys.command(kind)
+    def send(self, kind: str, payload: Mapping[str, Any] | bytes | str, timeout: float = 5.0, *,
+             instructor: str | None = None) -> Message:
+        """The daemon's verdict `{"ok", "id", "error"}` for one command; NoReply if nobody answers.
+
+        Sent on the instructor's own key when `instructor` (or the client's `instructor`) is set,
+        else on the plain key `l3d/<robot>/<kind>`."""
+        who = instructor if instructor is not None else self.instructor
+        key = self.keys.command_for(kind, who) if who is not None else self.keys.command(kind)
         if isinstance(payload, Mapping):
             body = json.dumps(dict(payload)).encode()
         elif isinstance(payload, str):
@@ -155,24 +163,25 @@ class LinkClient:
         raise NoReply(f"no reply on {key} within {timeout} s; the daemon for robot {self.keys.robot!r}"
                       f" is {state} (is `executive run` running and reachable?)")
 
-    def instruction(self, text: str, instructor: str, timeout: float = 5.0) -> Message:
-        return self.send("instruction", {"text": text, "instructor": instructor}, timeout)
+    def instruction(self, text: str, instructor: str | None = None, timeout: float = 5.0) -> Message:
+        return self.send("instruction", {"text": text, "instructor": instructor or self.instructor}, timeout)
 
-    def correction(self, text: str, instructor: str, timeout: float = 5.0) -> Message:
-        return self.send("correction", {"text": text, "instructor": instructor}, timeout)
+    def correction(self, text: str, instructor: str | None = None, timeout: float = 5.0) -> Message:
+        return self.send("correction", {"text": text, "instructor": instructor or self.instructor}, timeout)
 
     def interrupt(self, action: str, instructor: str | None = None, timeout: float = 5.0) -> Message:
-        return self.send("interrupt", _present(action=action, instructor=instructor), timeout)
+        return self.send("interrupt", _present(action=action, instructor=instructor or self.instructor), timeout)
 
     def demonstration(self, action: str, task: str | None = None, instructor: str | None = None, *,
                       name: str | None = None, args: list[str] | None = None, timeout: float = 5.0) -> Message:
-        return self.send("demonstration", _present(action=action, task=task, instructor=instructor,
+        return self.send("demonstration", _present(action=action, task=task, instructor=instructor or self.instructor,
                                                    name=name, args=args), timeout)
 
     def execute(self, task: str, initial: Mapping[str, str] | None = None, *, instructor: str | None = None,
                 max_steps: int | None = None, timeout: float = 5.0) -> Message:
         body = {"task": task, "initial": dict(initial) if initial is not None else None}
-        return self.send("execute", {**body, **_present(instructor=instructor, max_steps=max_steps)}, timeout)
+        return self.send("execute", {**body, **_present(instructor=instructor or self.instructor,
+                                                        max_steps=max_steps)}, timeout)
 
     # ---- publications ----------------------------------------------------------------------------
     def feedback(self) -> Subscription:

@@ -20,6 +20,29 @@ PUBLICATIONS: tuple[str, ...] = ("feedback", "state")
 _FORBIDDEN = set("/*$#?")
 
 
+#: longest instructor name: it is one key chunk and one ACL subject, and it is shown in every cue
+MAX_INSTRUCTOR = 64
+
+
+def check_instructor(name: object) -> str:
+    """An instructor name usable as one key chunk (`l3d/<robot>/<command>/<name>`), else a ValueError.
+
+    The name becomes the last chunk of the instructor's own command keys, which an access-control
+    policy grants to exactly that user; a wildcard or a slash in it would widen that grant.
+    """
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError("instructor name must be a non-empty string, e.g. 'p01'")
+    if len(name) > MAX_INSTRUCTOR:
+        raise ValueError(f"instructor name is {len(name)} characters long; at most {MAX_INSTRUCTOR}")
+    bad = sorted({c for c in name if c in _FORBIDDEN})
+    if bad:
+        raise ValueError(f"instructor name {name!r} contains {', '.join(repr(c) for c in bad)}; it is one key"
+                         " chunk (use letters, digits, spaces, '-', '_' or '.')")
+    if name != name.strip():
+        raise ValueError(f"instructor name {name!r} starts or ends with white space")
+    return name
+
+
 def check_robot(robot: str) -> str:
     """The robot name as a single key chunk, or a ValueError saying what is wrong with it."""
     if not isinstance(robot, str) or not robot:
@@ -82,10 +105,27 @@ class Keys:
             raise ValueError(f"unknown command kind {kind!r}; valid kinds: {', '.join(COMMANDS)}")
         return f"{self.prefix}/{kind}"
 
+    def command_for(self, kind: str, instructor: str) -> str:
+        """The instructor's own key of a command kind, `l3d/<robot>/<kind>/<instructor>` (Who may command)."""
+        return f"{self.command(kind)}/{check_instructor(instructor)}"
+
+    def instructor_commands(self, kind: str) -> str:
+        """The key expression the daemon serves for every instructor's key of `kind`."""
+        return f"{self.command(kind)}/*"
+
     def kind_of(self, key_expr: str) -> str | None:
         """The command kind a concrete key belongs to, or None if it is not one of this robot's commands."""
-        head, _, kind = str(key_expr).rpartition("/")
-        return kind if head == self.prefix and kind in COMMANDS else None
+        return self.split_command(key_expr)[0]
+
+    def split_command(self, key_expr: str) -> tuple[str | None, str | None]:
+        """(kind, instructor) of a command key: instructor None on the plain key; (None, None) if foreign."""
+        rest = str(key_expr).removeprefix(self.prefix + "/")
+        if rest == str(key_expr):
+            return None, None
+        kind, _, who = rest.partition("/")
+        if kind not in COMMANDS or "/" in who:
+            return None, None
+        return kind, (who or None)
 
 
 def keys(robot: str = DEFAULT_ROBOT) -> Keys:

@@ -17,7 +17,7 @@ from typing import Any
 
 import zenoh
 
-from executive.link.keys import COMMANDS, Keys
+from executive.link.keys import COMMANDS, Keys, check_instructor
 from executive.link.messages import Feedback, Request, RequestError, StatePublication, Verdict, parse_request
 
 log = logging.getLogger("executive.link")
@@ -58,9 +58,10 @@ class LinkServer:
             self._state = self._session.declare_publisher(
                 self.keys.state, encoding=_JSON, congestion_control=zenoh.CongestionControl.BLOCK,
                 reliability=zenoh.Reliability.RELIABLE)
+            # each command on its plain key and on every instructor's own key (PROTOCOL "Who may command")
             self._queryables = [
-                self._session.declare_queryable(self.keys.command(kind), self._callback(kind), complete=True)
-                for kind in COMMANDS]
+                self._session.declare_queryable(key, self._callback(kind), complete=True)
+                for kind in COMMANDS for key in (self.keys.command(kind), self.keys.instructor_commands(kind))]
             # last, so that a client that sees the token can already be answered
             self._token = self._session.liveliness().declare_token(self.keys.alive)
         except BaseException:
@@ -71,16 +72,18 @@ class LinkServer:
         def on_query(query: zenoh.Query) -> None:
             try:
                 with query:
-                    verdict = self._verdict(kind, query)
-                    query.reply(query.key_expr, verdict.to_bytes(), encoding=_JSON)
+                    key = str(query.key_expr)
+                    verdict = self._verdict(kind, key, query)
+                    query.reply(_concrete(key), verdict.to_bytes(), encoding=_JSON)
             except Exception:  # an exception escaping here would be lost inside Zenoh's thread
                 log.exception("replying to a %s query failed", kind)
         return on_query
 
-    def _verdict(self, kind: str, query: zenoh.Query) -> Verdict:
+    def _verdict(self, kind: str, key: str, query: zenoh.Query) -> Verdict:
         payload = query.payload.to_bytes() if query.payload is not None else b""
         try:
             request = parse_request(kind, payload)
+            request = self._bind_instructor(kind, key, request)
         except RequestError as exc:
             self._count("invalid")
             return Verdict.reject(str(exc))
@@ -99,6 +102,33 @@ class LinkServer:
             return Verdict.reject(f"internal error while handling the {kind}: {type(exc).__name__}: {exc}")
         self._count("accepted" if verdict.ok else "refused")
         return verdict
+
+    def _bind_instructor(self, kind: str, key: str, request: Request) -> Request:
+        """On `l3d/<robot>/<kind>/<who>` the request is `who`'s: a body naming someone else is refused,
+        a body naming no one is filled in. Only concrete keys command: a wildcard query is refused, so
+        that an access-control grant of `l3d/*/*/<who>` cannot be widened by asking for `.../**`."""
+        if any(c in key for c in "*$"):
+            raise RequestError(f"commands go to one concrete key, not the key expression {key!r}; send the"
+                               f" {kind} to {self.keys.command(kind)}/<instructor> (or {self.keys.command(kind)})")
+        found, who = self.keys.split_command(key)
+        if found != kind:
+            raise RequestError(f"{key!r} is not a {kind} key of robot {self.keys.robot!r}")
+        if who is None:
+            return request
+        try:
+            check_instructor(who)
+        except ValueError as exc:
+            raise RequestError(f"{key!r}: {exc}") from None
+        if "instructor" not in type(request).model_fields:
+            return request
+        named = getattr(request, "instructor", None)
+        if named is None:
+            return request.model_copy(update={"instructor": who})
+        if named != who:
+            raise RequestError(f"this {kind} was sent on {key!r}, the key of instructor {who!r}, but names instructor"
+                               f" {named!r}; an instructor commands only as themself (send it as {who!r}, or on"
+                               f" {self.keys.command(kind)}/{named} with {named!r}'s credentials)")
+        return request
 
     def stats(self) -> dict[str, int]:
         """How many commands were accepted, refused by the handler, invalid, or failed in the handler."""
@@ -151,3 +181,11 @@ class LinkServer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _concrete(key: str) -> str:
+    """A concrete key that intersects `key`, to reply on (a reply to a wildcard query needs one)."""
+    if "*" not in key and "$" not in key:
+        return key
+    chunks = [c.replace("$*", "") for c in key.split("/")]
+    return "/".join("_" if c in ("", "*", "**") else c for c in chunks)

@@ -152,12 +152,27 @@ class Daemon:
             self.free.start()
         return self.free
 
+    def _not_owner(self, instructor: str | None, what: str) -> Verdict | None:
+        """A refusal when a demonstration in progress belongs to someone other than `instructor`.
+
+        A request that names no instructor (plain keys, older clients) is not someone else's; a
+        secure deployment only lets instructors use their own keys, where the name is always set."""
+        owner = self.teach.instructor if self.teach is not None else None
+        if owner is None or instructor is None or instructor == owner:
+            return None
+        return Verdict.reject(f"the demonstration belongs to {owner}; {instructor}'s {what} is refused (only {owner}"
+                              f" instructs, undoes, selects, finishes or aborts it; {instructor} may teach once"
+                              f" it is finished or aborted)")
+
     def _on_instruction(self, req) -> Verdict:
         if self.run is not None and not self.run.finished:
             return Verdict.reject("the robot is running a task autonomously; send a correction "
                                   "(l3d/<robot>/correction) or an interrupt instead")
         if self.paused:
             return Verdict.reject("the robot is paused; send interrupt resume (or stop) first")
+        refused = self._not_owner(req.instructor, "instruction")
+        if refused is not None:
+            return refused
         session = self._session(req.instructor)
         result = session.begin(req.text)
         if result.status == "refused":
@@ -196,16 +211,20 @@ class Daemon:
             except ScenarioError as exc:
                 return Verdict.reject(str(exc))
             task = req.task or self.scenario.name
-            self.teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
-                                         scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
-            self.teach.matcher, self.teach.library_policy = subtask_library(self.library)
-            rid = self.teach.start()
+            teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
+                                    scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
+            teach.matcher, teach.library_policy = subtask_library(self.library)
+            rid = teach.start()  # the demonstration exists only once its record does (nothing half-applied)
+            self.teach = teach
             self.feedback("ack", rid, f"ack: start a demonstration of {task}", {"record": rid, "task": task})
             self.feedback("success", rid, f"demonstration {rid} of {task} started", {"record": rid, "task": task})
             return Verdict.accept(rid)  # type: ignore[arg-type]
         if self.teach is None:
             return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"
                                   f" (got {action!r})")
+        refused = self._not_owner(req.instructor, action)
+        if refused is not None:
+            return refused
         if self.teach.busy and action in ("finish", "undo"):
             return Verdict.reject(f"the robot is busy with '{self.teach.running}'; {action} after it has finished")
         rid = self.teach.record_id
@@ -277,6 +296,10 @@ class Daemon:
         if self.run is None or self.run.finished:
             return Verdict.reject("no autonomous run in progress: corrections answer help requests or replace the"
                                   " step just taken during `execute`; to teach, send an instruction")
+        owner = getattr(self.run, "instructor", None)
+        if owner is not None and req.instructor != owner:
+            return Verdict.reject(f"the run decides with {owner}'s diagram and belongs to {owner}; {req.instructor}"
+                                  f" may correct runs that use their own diagram or the shared one")
         error = self.run.correct(req.text, req.instructor)
         if error:
             self.feedback("error", None, f"correction refused: {error}", {"reason": error})
