@@ -124,7 +124,7 @@ def test_wildcard_and_malformed_instructor_keys_are_refused(daemon):
 def taught(tmp_path_factory):
     import subprocess
     import sys
-    from executive.studies.hanoi_instructions import study_script_lines
+    from studies.hanoi_instructions import study_script_lines
     lib = tmp_path_factory.mktemp("taught") / "lib"
     script = lib.parent / "study.jsonl"
     script.write_text("\n".join(study_script_lines()) + "\n")
@@ -136,7 +136,7 @@ def taught(tmp_path_factory):
 
 def test_only_the_runs_instructor_corrects_their_own_diagram(taught):
     from executive.memory import Library
-    from executive.studies.hanoi_instructions import initial_for
+    from studies.hanoi_instructions import initial_for
     with Library(taught) as lib:
         before = [v for v in lib.diagram_versions("hanoi") if v["instructor"] == "p01"]
     assert before, "learn made no diagram of p01's own"
