@@ -21,7 +21,7 @@ from executive.link import LinkClient, make_config
 from executive.memory import Library
 from executive.session.learning import learn_task
 from executive.session.hanoi_codes import (
-    ALL_CODES, SIZE, code_from_state, disk_move, initial_for, shortest_path, study_script_lines,
+    ALL_CODES, CODE_LEGEND, SIZE, code_from_state, disk_move, initial_for, shortest_path, study_script_lines,
 )
 
 Say = Callable[[str], None]
@@ -121,31 +121,51 @@ class Instructor:
                 raise RuntimeError(f"correction '{answer}' refused: {cv['error']}")
 
 
-def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0) -> int:
+def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0, kept: bool = False) -> int:
+    """Teach, learn, run, correct, run again; says each phase's wall time and the total at the end.
+
+    `kept`: the caller keeps `library_dir` afterwards (`--keep`), so the last line says where it is.
+    """
+    started = time.monotonic()
+    phases: list[tuple[str, float]] = []
+    mark = started
+
+    def phase(name: str) -> None:
+        nonlocal mark
+        now = time.monotonic()
+        phases.append((name, now - mark))
+        mark = now
+
     endpoint = free_endpoint()
     cmd = [sys.executable, "-m", "executive", "--library", library_dir, "run", "hanoi", "--listen", endpoint,
            "--speed", str(speed), "--quiet"]
     daemon = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    t0 = time.time()
     client = None
     try:
         client = LinkClient("pr2", make_config("client", connect=endpoint))
         if not client.wait_for_daemon(120):
             raise RuntimeError(f"the daemon did not come up: {daemon.poll()}")
         say(f"daemon up on {endpoint} (pid {daemon.pid}); library {library_dir}")
+        say(CODE_LEGEND)
+        phase("daemon start")
         who = Instructor(client, say)
         lines = [json.loads(line) for line in study_script_lines()]
         for i, line in enumerate(lines, 1):
             who.teach(line)
-            say(f"taught demonstration {i:2d}/{len(lines)} ({line['instructor']}, {len(line['instructions'])} instructions)")
+            path = "-".join(_codes_of(line))
+            say(f"taught demonstration {i:2d}/{len(lines)} ({line['instructor']}, {len(line['instructions'])} "
+                f"instructions: {path})")
+        phase("teach 20 demonstrations")
         with Library(library_dir) as lib:
             report = learn_task(lib, "hanoi")
         say(f"learned hanoi v{report.version} from {report.demonstrations} demonstrations")
+        phase("learn")
         first = {code: who.run(code, correct=False)[0] for code in ALL_CODES}
         counts = Counter(first.values())
         say(_table("learned diagram, robot at home", first))
         say(f"first pass: {counts.get('solved', 0)}/27 solved, {counts.get('ambiguous', 0)} ambiguous, "
             f"{counts.get('unknown_state', 0)} unknown (seed 6.1.4: 11 solved, LLM ambiguous, unseen states unknown)")
+        phase("first pass (27 runs)")
         total_corrections = 0
         for code in ALL_CODES:
             if first[code] == "solved":
@@ -154,10 +174,16 @@ def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0) -> int:
             total_corrections += corrections
             say(f"  correcting from {code}: {corrections} help request(s) answered, then {data['outcome']}")
         say(f"{total_corrections} corrections given over Zenoh")
+        phase("corrections")
         second = {code: who.run(code, correct=False)[0] for code in ALL_CODES}
         say(_table("second pass", second))
         solved = sum(1 for v in second.values() if v == "solved")
-        say(f"second pass: {solved}/27 solved ({time.time() - t0:.0f} s)")
+        phase("second pass (27 runs)")
+        say(f"second pass: {solved}/27 solved ({time.monotonic() - started:.0f} s)")
+        say("wall time: " + ", ".join(f"{name} {secs:.1f} s" for name, secs in phases)
+            + f"; demo total {time.monotonic() - started:.1f} s")
+        if kept:
+            say(f"library kept in {library_dir} (look at it with: executive --library {library_dir} library)")
         return 0 if solved == 27 else 4
     finally:
         if client is not None:
@@ -170,7 +196,19 @@ def run_demo(library_dir: str, *, say: Say = print, speed: float = 0.0) -> int:
                 daemon.kill()
 
 
+def _codes_of(line: dict) -> list[str]:
+    """The state codes a demonstration script passes through (start, then after each `put`)."""
+    state = dict(line["initial"])
+    codes = [code_from_state(state)]
+    for text in line["instructions"]:
+        if text.startswith("put ") and " on " in text:
+            disk, peg = text[len("put "):].split(" on ", 1)
+            state[disk] = peg
+            codes.append(code_from_state(state))
+    return codes
+
+
 def _table(title: str, results: dict[str, str]) -> str:
-    rows = [f"{title}:", "  start  result"]
+    rows = [f"{title} (start = state code: pegs of red, green, blue):", "  start  result"]
     rows += [f"  {code}    {result}" for code, result in results.items()]
     return "\n".join(rows)
