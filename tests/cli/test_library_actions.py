@@ -2,9 +2,13 @@
 
 import json
 
+import pytest
+
 from studies.hanoi_instructions import initial_for, study_script_lines
 
 from cli_helpers import executive, json_lines
+
+pytestmark = pytest.mark.slow
 
 
 def taught(tmp_path, library):

@@ -13,6 +13,8 @@ from executive.session.demo import correction_for
 
 from daemon_helpers import DaemonProcess, control, get, instruct
 
+pytestmark = pytest.mark.daemon
+
 
 @pytest.fixture(scope="module")
 def taught_library(tmp_path_factory):
@@ -114,7 +116,11 @@ def test_pause_halts_a_running_put_resume_finishes_stop_ends(tmp_path):
         assert latencies[0] < 1.0  # generous; bench/link.py reports the figure
         frozen = paused["state"]
         assert frozen["blue disk"] == "right gripper"
-        assert get(fb, 0.5) is None or True
+        # while paused the halted put neither progresses nor completes
+        quiet_until, while_paused = time.time() + 0.5, []
+        while (msg := get(fb, quiet_until - time.time())) is not None:
+            while_paused.append(msg)
+        assert not [m for m in while_paused if m.get("ref") == v["id"] and m["kind"] in ("progress", "success")]
         assert c.interrupt("resume")["ok"]
         ok = fb.wait(lambda m: m.get("ref") == v["id"] and m["kind"] in ("success", "error"), 30)
         assert ok["kind"] == "success"

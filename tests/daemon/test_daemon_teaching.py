@@ -11,6 +11,8 @@ from studies.hanoi_instructions import solving_script
 
 from daemon_helpers import DaemonProcess, control, get, instruct, library_json
 
+pytestmark = pytest.mark.daemon
+
 
 @pytest.fixture
 def daemon(tmp_path):

@@ -15,6 +15,8 @@ from executive.memory import Library
 from studies.hanoi import ALL_CODES, OPTIMAL_PATH
 from studies.hanoi_instructions import initial_for, script_line, study_script_lines
 
+pytestmark = [pytest.mark.daemon, pytest.mark.slow]
+
 ALTERNATIVE_SOLVED = ("LRM", "LRL", "LML")
 
 
@@ -46,8 +48,12 @@ def test_identification_finds_the_four_step_disk_move(study):
     assert learned["subtasks"] == ["fetch_put(A, B)"]
     assert sorted(learned["decision_parents"]) == ["blue disk", "green disk", "red disk"]
     lib, _ = study
-    policy_json = json.loads(Library(lib).load_diagram("fetch_put")[1])
-    assert policy_json  # the subtask's own diagram is stored (and versioned) under its name
+    # the subtask's own diagram is stored (and versioned) under its name, and it chooses the four steps
+    version, blob = Library(lib).load_diagram("fetch_put")
+    assert version >= 1
+    stored = json.loads(blob)
+    assert stored["subtask"]["flat"] == ["move to A", "pick up A", "move to B", "put A on B"]
+    assert set(stored["diagram"]["decision"]["options"]) == {"done", "move to A", "pick up A", "move to B", "put A on B"}
 
 
 def test_the_table_through_the_tree_with_the_robot_at_home(study):

@@ -1,11 +1,14 @@
 """Issue 5 acceptance 5: `executive demonstrate risotto|table_setting --script` records like Hanoi."""
 
+import pytest
 import json
 import os
 import subprocess
 import sys
 
 from studies import risotto, table_setting
+
+pytestmark = pytest.mark.slow
 
 
 def executive(*args, library):

@@ -14,10 +14,13 @@ from pathlib import Path
 
 import pytest
 
+from executive.memory import Library
 from studies import table_setting as ts
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cli"))
 from cli_helpers import executive, json_lines  # noqa: E402
+
+pytestmark = pytest.mark.slow
 
 WHO = {style: style.replace(" ", "_") for style in ts.SCRIPTS}
 SCRIPTS = ts.MARKOV_SCRIPTS  # place by place without the seed's open-and-close detour (see place_by_place)
@@ -31,11 +34,12 @@ def learned(tmp_path_factory):
     demos = json_lines(executive("demonstrate", "table_setting", "--script", script, "--json",
                                  library=lib, check=True).stdout)
     report = json.loads(executive("learn", "table_setting", "--json", library=lib, check=True).stdout)
-    runs = {}
+    runs, run_index = {}, {}
     for style, who in WHO.items():
+        run_index[style] = len(runs)
         proc = executive("execute", "table_setting", "--instructor", who, "--json", "--max-steps", "150", library=lib)
         runs[style] = json.loads(proc.stdout)
-    return {"demos": demos, "report": report, "runs": runs}
+    return {"demos": demos, "report": report, "runs": runs, "lib": lib, "run_index": run_index}
 
 
 def test_each_style_was_demonstrated_to_the_goal(learned):
@@ -72,5 +76,8 @@ def test_execute_as_an_instructor_sets_the_table_in_their_order_and_layout(learn
     assert run["outcome"] == "success", (run["outcome"], run["reason"], run["options"], len(run["steps"]))
     assert run["goal_reached"]
     assert _placement_order(run["steps"]) == ts.item_order(style)
-    layout = {k: v for k, v in run["final_state"].items() if k.endswith(" layout")}
-    assert layout == ts.expected_layout(style) or not layout  # final_state may hold placements only
+    # `final_state` holds placements only; the layout features are in the stored execution's last State
+    execution = Library(learned["lib"]).executions("table_setting")[learned["run_index"][style]]
+    last = execution.steps[-1].state_after
+    layout = {k: v for k, v in last.items() if k.endswith(" layout")}
+    assert layout == ts.expected_layout(style)

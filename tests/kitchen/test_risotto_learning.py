@@ -19,6 +19,8 @@ from executive.session.learning import demonstrations, load_policy, saver
 from studies import risotto_instructors as RI
 from studies.risotto_corrector import RecipeCorrector, corrected_run
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def library_dir(tmp_path_factory):

@@ -28,6 +28,7 @@ def layouts(table_setting):
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("style", list(ts.SCRIPTS))
 def test_both_styles_set_every_place(layouts, style):
     got = layouts[style]
@@ -39,6 +40,7 @@ def test_both_styles_set_every_place(layouts, style):
     assert set(got["placement"].values()) == mats
 
 
+@pytest.mark.slow
 def test_layouts_differ_where_the_scripts_differ(layouts):
     a, b = layouts["all of a kind first"]["layout"], layouts["place by place"]["layout"]
     assert a["bowl 3 layout"] == "left of plate 3" and b["bowl 3 layout"] == "right of plate 3"

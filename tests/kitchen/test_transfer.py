@@ -26,6 +26,8 @@ from studies.hanoi_instructions import study_script_lines
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cli"))
 from cli_helpers import executive  # noqa: E402
 
+pytestmark = pytest.mark.slow
+
 STYLE = "all of a kind first"
 
 

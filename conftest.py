@@ -1,0 +1,47 @@
+"""Shared test configuration: markers, the fast default run, and the fixtures every folder uses.
+
+The default `python -m pytest` is the run a developer can afford after every change: it leaves out
+tests marked `slow` (over ~5 s), `daemon` (spawns an `executive run` process) and `browser` (drives
+headless Chromium). `python -m pytest --full` (the README's test command and `.ci/run`, with
+pytest-xdist) runs everything. An explicit `-m EXPR` replaces the default selection.
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import settings
+
+# Generated cases are derived from each test's source, not drawn at random per run: a test that
+# passed once passes every time (and a failure reproduces). No deadline: the machine is shared.
+settings.register_profile("executive", derandomize=True, deadline=None, print_blob=True)
+settings.load_profile("executive")
+
+HEAVY = ("slow", "daemon", "browser")
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--full", action="store_true", default=False,
+                     help="run every test, including those marked slow, daemon or browser")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if config.getoption("--full") or config.getoption("markexpr"):
+        return
+    kept, left_out = [], []
+    for item in items:
+        (left_out if any(item.get_closest_marker(m) for m in HEAVY) else kept).append(item)
+    if left_out:
+        config.hook.pytest_deselected(items=left_out)
+        items[:] = kept
+
+
+def pytest_report_header(config: pytest.Config) -> str:
+    if config.getoption("--full") or config.getoption("markexpr"):
+        return "executive: full selection"
+    return "executive: fast run (slow, daemon and browser tests left out; --full runs everything)"
+
+
+@pytest.fixture
+def library(tmp_path):
+    """A library directory that does not exist yet (the commands create it)."""
+    return tmp_path / "lib"
