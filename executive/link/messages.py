@@ -9,15 +9,54 @@ Requests forbid unknown fields so that a typo (`"instuctor"`) is refused rather 
 from __future__ import annotations
 
 import json
-from typing import Any, Literal, Union
+import re
+from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from executive.link.keys import COMMANDS
+from executive.link.keys import COMMANDS, check_instructor
 
 #: the largest request payload accepted; anything bigger is refused before it is decoded
 MAX_PAYLOAD = 64 * 1024
 MAX_PAYLOAD_TEXT = "64 KiB"
+
+#: how deep a request may nest arrays/objects (a request is at most 2 deep; Python's json recurses)
+MAX_DEPTH = 16
+#: the longest run of digits in a number (Python refuses > 4,300 digits to int(), and nothing needs more than 20)
+MAX_DIGITS = 20
+#: longest instruction / correction text, and longest other name (task, subtask, object, fixture)
+MAX_TEXT = 1000
+MAX_NAME = 200
+MAX_ITEMS = 64  # entries of `initial`, items of `args`
+
+#: bidirectional overrides and isolates: invisible, and they reorder what a terminal or page shows
+#: (C0, DEL and C1 controls = Unicode category Cc; surrogates = Cs)
+_UNSAFE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff\u202a-\u202e\u2066-\u2069]")
+
+
+def check_text(value: str, limit: int = MAX_NAME) -> str:
+    """Refuse text that cannot be stored, shown or logged faithfully (why: a lone surrogate cannot be
+    encoded as UTF-8, so it got half-way into the library before failing; control characters and
+    bidi overrides rewrite terminals and pages)."""
+    if len(value) > limit:
+        raise ValueError(f"is {len(value)} characters long; at most {limit}")
+    bad = _UNSAFE.search(value)
+    if bad:
+        ch, i = bad.group(), bad.start()
+        what = "a lone surrogate" if "\ud800" <= ch <= "\udfff" else "a control character"
+        raise ValueError(f"contains {what} (U+{ord(ch):04X}) at position {i}; send plain text"
+                         " (printable Unicode, no control characters, no escape sequences)")
+    return value
+
+
+def _instructor(value: str) -> str:
+    check_text(value, 10 * MAX_NAME)
+    return check_instructor(value)
+
+
+Text = Annotated[str, AfterValidator(lambda v: check_text(v, MAX_TEXT))]
+Name = Annotated[str, AfterValidator(check_text)]
+Instructor = Annotated[str, AfterValidator(_instructor)]
 
 Value = Union[str, bool, int]
 FeedbackKind = Literal["ack", "progress", "success", "error", "help", "done", "suggestions"]
@@ -45,8 +84,8 @@ def _non_blank(value: str | None) -> str | None:
 class _Said(_Request):
     """Something an instructor said: a non-blank text and who said it."""
 
-    text: str
-    instructor: str
+    text: Text
+    instructor: Instructor
 
     @field_validator("text", "instructor")
     @classmethod
@@ -69,7 +108,7 @@ class CorrectionRequest(_Said):
 class InterruptRequest(_Request):
     model_config = ConfigDict(json_schema_extra={"example": {"action": "pause"}})
     action: Literal["pause", "resume", "stop"]
-    instructor: str | None = None  # additive: who interrupted, for the execution record
+    instructor: Instructor | None = None  # additive: who interrupted, for the execution record
 
 
 class DemonstrationRequest(_Request):
@@ -82,12 +121,12 @@ class DemonstrationRequest(_Request):
     model_config = ConfigDict(
         json_schema_extra={"example": {"action": "start", "task": "hanoi", "instructor": "p01"}})
     action: Literal["start", "undo", "finish", "abort", "select"]
-    task: str | None = None
-    instructor: str | None = None
-    name: str | None = None
-    args: list[str] | None = None
+    task: Name | None = None
+    instructor: Instructor | None = None
+    name: Text | None = None
+    args: Annotated[list[Name], Field(max_length=MAX_ITEMS)] | None = None
     #: with `start`: the world the demonstration begins in (object → fixture), as a script line's `initial`
-    initial: dict[str, str] | None = None
+    initial: Annotated[dict[Name, Name], Field(max_length=MAX_ITEMS)] | None = None
 
     @field_validator("task", "instructor", "name")
     @classmethod
@@ -109,10 +148,10 @@ class ExecuteRequest(_Request):
     """Start an autonomous run; `initial` maps movable objects to fixtures as `execute --initial` does."""
 
     model_config = ConfigDict(json_schema_extra={"example": {"task": "hanoi", "initial": None}})
-    task: str
-    initial: dict[str, str] | None = None
-    instructor: str | None = None
-    max_steps: int | None = Field(default=None, ge=1)
+    task: Name
+    initial: Annotated[dict[Name, Name], Field(max_length=MAX_ITEMS)] | None = None
+    instructor: Instructor | None = None
+    max_steps: int | None = Field(default=None, ge=1, le=100_000)
 
     @field_validator("task", "instructor")
     @classmethod
@@ -224,12 +263,16 @@ def parse_request(kind: str, payload: bytes | bytearray | memoryview | str) -> R
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise RequestError(f"{kind} request is not UTF-8 text (byte {exc.start}); payloads are UTF-8 JSON") from None
+    _check_shape(kind, text)
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
         raise RequestError(
             f"malformed JSON in {kind} request at line {exc.lineno} column {exc.colno}: {exc.msg};"
             f" send a JSON object such as {example}") from None
+    except (ValueError, RecursionError) as exc:  # what _check_shape did not foresee still gets its answer
+        raise RequestError(f"{kind} request cannot be decoded: {str(exc)[:200]}; send a JSON object such as"
+                           f" {example}") from None
     if not isinstance(obj, dict):
         raise RequestError(
             f"{kind} request must be a JSON object, got a JSON {_json_type(obj)}; send e.g. {example}")
@@ -238,6 +281,31 @@ def parse_request(kind: str, payload: bytes | bytearray | memoryview | str) -> R
     except ValidationError as exc:
         problems = "; ".join(_describe(e, model) for e in exc.errors())
         raise RequestError(f"invalid {kind} request: {problems}; valid fields: {_fields_text(model)}") from None
+
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+_DIGITS = re.compile(r"\d{%d,}" % (MAX_DIGITS + 1))
+
+
+def _check_shape(kind: str, text: str) -> None:
+    """Depth and number size, checked before json.loads, which recurses per level (deep nesting ran
+    out of stack) and turns every digit run into an int (5,000 digits raised ValueError): both used to
+    escape as exceptions that left the query without a verdict. Runs only for requests the fast
+    path refused, on at most MAX_PAYLOAD bytes."""
+    outside = _STRING.sub('""', text)
+    depth = deepest = 0
+    for ch in _NOT_BRACKET.sub("", outside):
+        depth += 1 if ch in "[{" else -1
+        if depth > deepest:
+            deepest = depth
+            if deepest > MAX_DEPTH:
+                raise RequestError(f"{kind} request nests arrays/objects more than {MAX_DEPTH} levels deep;"
+                                   " requests are flat objects (see the protocol)")
+    long = _DIGITS.search(outside)
+    if long:
+        raise RequestError(f"{kind} request has a number of {len(long.group())} digits; numbers have at most"
+                           f" {MAX_DIGITS} digits")
 
 
 def _json_type(obj: Any) -> str:

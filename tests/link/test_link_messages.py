@@ -66,8 +66,10 @@ def test_oversized_empty_non_object_and_non_utf8_payloads():
     big = json.dumps({"text": "x" * (1024 * 1024), "instructor": "p01"}).encode()
     msg = refusal("instruction", big)
     assert "64 KiB" in msg and str(len(big)) in msg
-    just_fits = json.dumps({"text": "x" * (MAX_PAYLOAD - 40), "instructor": "p01"}).encode()
-    assert len(just_fits) <= MAX_PAYLOAD and parse_request("instruction", just_fits).instructor == "p01"
+    under = json.dumps({"text": "x" * (MAX_PAYLOAD - 40), "instructor": "p01"}).encode()
+    assert len(under) <= MAX_PAYLOAD and "at most 1000" in refusal("instruction", under)  # decoded, then too long
+    longest = json.dumps({"text": "x" * 1000, "instructor": "p01"}).encode()
+    assert parse_request("instruction", longest).instructor == "p01"
     assert "empty" in refusal("instruction", b"")
     assert "got a JSON array" in refusal("instruction", b"[1, 2]")
     assert "not UTF-8" in refusal("instruction", b"\xff\xfe{}")
