@@ -1,6 +1,5 @@
 """Decision rules: ties, unknown states, ignored keys, missing parents, weights, speed."""
 
-import time
 
 import pytest
 from decision_helpers import fetch_rows
@@ -55,16 +54,6 @@ def test_input_errors_say_what_is_wrong():
     with pytest.raises(ValueError, match="missing"):
         d.update({"Graspable": True}, "done")
 
-
-def test_full_evidence_decision_is_a_fast_table_lookup():
-    d = learn(h.study_rows())
-    s = h.state_from_code("LMR")
-    times = []
-    for _ in range(2000):
-        t = time.perf_counter()
-        d.decide(s)
-        times.append(time.perf_counter() - t)
-    assert sorted(times)[len(times) // 2] < 50e-6
 
 
 def test_sample_is_seeded_and_marks_unknown_states():

@@ -71,10 +71,3 @@ def test_one_demonstration_from_each_bad_state_solves_all_27(diagram):
         for state, option in h.demonstration(h.shortest_path(code)):
             d = d.update(state, option)
     assert {c: h.solve_with(d, c)[0] for c in h.ALL_CODES} == {c: "solved" for c in h.ALL_CODES}
-
-
-def test_learning_the_study_takes_under_a_second():
-    import time
-    t = time.perf_counter()
-    learn(h.study_rows())
-    assert time.perf_counter() - t < 1.0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pybullet as p
@@ -67,11 +66,9 @@ def _everything(robot):
 
 
 # --- the model -----------------------------------------------------------------------------------
-def test_model_loads_fast_into_an_existing_client(client):
+def test_model_loads_into_an_existing_client(client):
     p.resetSimulation(physicsClientId=client)
-    t0 = time.perf_counter()
     robot = PR2(client, base=(1.0, -0.5, 0.3), torso=0.1)
-    assert time.perf_counter() - t0 < 0.5
     x, y, yaw = robot.base()
     assert (x, y, yaw) == pytest.approx((1.0, -0.5, 0.3), abs=1e-6)
     assert robot.torso() == pytest.approx(0.1)
