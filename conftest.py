@@ -41,6 +41,57 @@ def pytest_report_header(config: pytest.Config) -> str:
     return "executive: fast run (slow, daemon and browser tests left out; --full runs everything)"
 
 
+def _scenario(name: str):
+    from executive.scenario import load_scenario  # imported here: the fast unit tests need no simulator
+    return load_scenario(name)
+
+
+def _world(scenario):
+    from executive.hw.world import World
+    return World(scenario)
+
+
+@pytest.fixture(scope="session")
+def hanoi():
+    return _scenario("hanoi")
+
+
+@pytest.fixture(scope="session")
+def box_sorting():
+    return _scenario("box_sorting")
+
+
+@pytest.fixture(scope="session")
+def risotto():
+    return _scenario("risotto")
+
+
+@pytest.fixture(scope="session")
+def table_setting():
+    return _scenario("table_setting")
+
+
+@pytest.fixture
+def hanoi_world(hanoi):
+    """A fresh PyBullet world of the Hanoi table, closed after the test."""
+    with _world(hanoi) as w:
+        yield w
+
+
+@pytest.fixture
+def kitchen(risotto):
+    """A fresh PyBullet kitchen (risotto scenario), closed after the test."""
+    with _world(risotto) as w:
+        yield w
+
+
+@pytest.fixture
+def dining(table_setting):
+    """A fresh PyBullet kitchen and dining room (table-setting scenario), closed after the test."""
+    with _world(table_setting) as w:
+        yield w
+
+
 @pytest.fixture
 def library(tmp_path):
     """A library directory that does not exist yet (the commands create it)."""
