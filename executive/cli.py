@@ -1,36 +1,77 @@
 """The `executive` command line: global options, then one subcommand module per command.
 
-Exit codes (PROTOCOL.md): 0 success, 2 usage or input error, 3 the robot needs help, 4 the task failed.
+Exit codes (PROTOCOL.md): 0 success, 1 internal error (a bug: please report it), 2 usage or input
+error, 3 the robot needs help, 4 the task failed.
+
+Start-up is kept short (people type `interrupt pause` while the robot moves): only the module of the
+command being run is imported; every other command is a stub that carries its one-line description,
+so `executive --help` imports neither PyBullet nor the decision layer.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import os
 import sys
 
-from executive.errors import EXIT_INPUT, InputError
+from executive.errors import EXIT_INPUT, EXIT_INTERNAL, ExecutiveError
 
-#: subcommand modules under executive.commands, in the order `--help` lists them
-COMMANDS = ("run", "demonstrate", "learn", "execute", "library", "show", "log", "snapshot", "skills",
-            "teach", "correct", "interrupt", "watch", "demo")
+#: subcommand → one-line description, in the order `--help` lists them. This table is the one place
+#: the descriptions live: a command's own module is imported only when that command runs.
+COMMANDS: dict[str, str] = {
+    "run": "the daemon: load a scenario and serve the Zenoh interface until SIGINT/SIGTERM",
+    "demonstrate": "replay instruction scripts in fresh worlds and record each as a demonstration",
+    "learn": "learn a task's influence diagram(s) from every stored demonstration and correction",
+    "execute": "run a task autonomously with its learned diagram (here, or on a daemon with --connect)",
+    "library": "list what the task library holds: demonstrations, executions, diagrams",
+    "show": "print a learned diagram (task or subtask): structure and tables, or dot/bifxml/json",
+    "log": "print one record's steps, help requests and corrections (any id `library` lists)",
+    "snapshot": "write the robot's head-camera view of a scenario as a PNG",
+    "skills": "print the basis behaviours' roles, pre- and postconditions",
+    "teach": "send instructions to a running daemon (at a prompt, or one instruction)",
+    "correct": "send a correction to a daemon's autonomous run and wait for its outcome",
+    "interrupt": "pause, resume or stop the robot of a running daemon",
+    "watch": "print a running daemon's feedback and state as they arrive",
+    "gui": "serve the teaching page: a web client of a running daemon",
+    "demo": "the main job: teach, learn, execute and correct a whole study on an embedded daemon",
+}
+
+class _Subparsers:
+    """What a command module's `register(sub)` sees: `add_parser` with the description from COMMANDS."""
+
+    def __init__(self, sub) -> None:
+        self._sub = sub
+
+    def add_parser(self, name: str, **kwargs):
+        kwargs["help"] = COMMANDS.get(name, kwargs.get("help"))
+        kwargs.setdefault("description", kwargs["help"])
+        return self._sub.add_parser(name, **kwargs)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="executive", description=__doc__.splitlines()[0])
+def _available(name: str) -> bool:
+    return importlib.util.find_spec(f"executive.commands.{name}") is not None
+
+
+def build_parser(command: str | None = None, *, every: bool = False) -> argparse.ArgumentParser:
+    """The parser; only `command`'s module is imported (`every`: all of them, e.g. for tests)."""
+    parser = argparse.ArgumentParser(prog="executive", description=__doc__.splitlines()[0],
+                                     epilog="`executive COMMAND --help` explains a command's options.")
     parser.add_argument("--library", default=os.environ.get("EXECUTIVE_LIBRARY"),
                         help="task library directory (default: $EXECUTIVE_LIBRARY or the user's data directory)")
     parser.add_argument("--seed", type=int, default=0, help="seed for every random choice (default 0)")
+    parser.add_argument("-v", "--verbose", dest="trace", action="store_true",
+                        help="print the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"executive.commands.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"executive.commands.{name}":
-                continue  # not built yet
-            raise
-        module.register(sub)
+    wrapped = _Subparsers(sub)
+    for name, description in COMMANDS.items():
+        if not _available(name):
+            continue  # not built yet
+        if every or name == command:
+            importlib.import_module(f"executive.commands.{name}").register(wrapped)
+        else:
+            sub.add_parser(name, help=description, add_help=False)
     return parser
 
 
@@ -45,26 +86,85 @@ def _command_name(argv: list[str]) -> str | None:
     return None
 
 
+class _QuietBanner:
+    """A meta-path finder that imports PyBullet with its C-level banner ("pybullet build time: …",
+    written to fd 2 by the extension's init) sent nowhere: nothing prints that the user did not ask for."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "pybullet":
+            return None
+        sys.meta_path.remove(self)
+        try:
+            spec = importlib.util.find_spec(name)
+        finally:
+            sys.meta_path.insert(0, self)
+        if spec is not None and spec.loader is not None:
+            spec.loader = _Muted(spec.loader)
+        return spec
+
+
+class _Muted:
+    def __init__(self, loader) -> None:
+        self._loader = loader
+
+    def create_module(self, spec):
+        with _stderr_to_devnull():
+            return self._loader.create_module(spec)
+
+    def exec_module(self, module) -> None:
+        with _stderr_to_devnull():
+            self._loader.exec_module(module)
+
+
+class _stderr_to_devnull:
+    def __enter__(self) -> None:
+        sys.stderr.flush()
+        self._saved = os.dup(2)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        os.close(null)
+
+    def __exit__(self, *exc: object) -> None:
+        os.dup2(self._saved, 2)
+        os.close(self._saved)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if _command_name(argv) == "run":
+    if not any(isinstance(f, _QuietBanner) for f in sys.meta_path):
+        sys.meta_path.insert(0, _QuietBanner())
+    command = _command_name(argv)
+    if command == "run":
         # Block SIGTERM/SIGINT before any thread exists (numpy's BLAS pool, Zenoh's runtime): every
         # thread inherits the mask, so the daemon's loop takes them synchronously and never misses one
         # (see executive/link/shutdown.py).
         import signal
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM, signal.SIGINT})
-    parser = build_parser()
+    parser = build_parser(command if command in COMMANDS else None)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return EXIT_INPUT
     try:
         return int(args.func(args) or 0)
-    except InputError as exc:
-        print(f"executive {args.command}: {exc}", file=sys.stderr)
-        return EXIT_INPUT
     except KeyboardInterrupt:
         return 130
+    except ExecutiveError as exc:
+        if exc.exit_code == EXIT_INPUT:
+            print(f"executive {args.command}: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+        return _internal(args, exc)
+    except Exception as exc:  # a bug: never reported as the user's input error
+        return _internal(args, exc)
+
+
+def _internal(args, exc: BaseException) -> int:
+    if args.trace or getattr(args, "verbose", False):
+        import traceback
+        traceback.print_exception(exc, file=sys.stderr)
+    print(f"executive {args.command}: internal error, please report it: {type(exc).__name__}: {exc}"
+          + ("" if args.trace else " (run with `executive -v …` for the traceback)"), file=sys.stderr)
+    return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,4 +1,8 @@
-"""Helpers every command shares: opening the library and the scenario with input errors, JSON output."""
+"""Helpers every command shares: opening the library and the scenario with input errors, JSON output.
+
+Imports of the library, the scenario and the world are inside the functions: a command module that
+uses these helpers still registers its options without loading them (see executive/cli.py).
+"""
 
 from __future__ import annotations
 
@@ -6,12 +10,17 @@ import json
 import sys
 from typing import Any
 
+from typing import TYPE_CHECKING
+
 from executive.errors import InputError
-from executive.memory import Library, default_directory
-from executive.scenario import Scenario, ScenarioError, load_scenario
+
+if TYPE_CHECKING:
+    from executive.memory import Library
+    from executive.scenario import Scenario
 
 
 def open_library(args) -> Library:
+    from executive.memory import Library, default_directory
     try:
         return Library(args.library or default_directory())
     except ValueError as exc:
@@ -19,6 +28,7 @@ def open_library(args) -> Library:
 
 
 def scenario_arg(name: str) -> Scenario:
+    from executive.scenario import ScenarioError, load_scenario
     try:
         return load_scenario(name)
     except ScenarioError as exc:
@@ -36,6 +46,16 @@ def parse_initial(text: str | None) -> dict[str, str] | None:
     if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
         raise InputError('--initial must be a JSON object from object name to fixture name, e.g. {"blue disk": "middle peg"}')
     return data
+
+
+def known_scenarios() -> list[str]:
+    """The scenario names `SCENARIO` accepts (besides a path to a scenario file)."""
+    from executive.scenario import SCENARIO_DIR
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.toml"))
+
+
+def scenario_help(what: str = "the world") -> str:
+    return f"{what}: a scenario name ({', '.join(known_scenarios())}) or the path to a scenario .toml file"
 
 
 def emit(obj: Any) -> None:
@@ -64,6 +84,7 @@ def noise_from(args):
 def make_world(scenario: Scenario, args, *, initial=None, goal=None, seed=None):
     """A fresh world; scenario-level input errors (unknown object, fixture or goal) become InputError."""
     from executive.hw.world import World
+    from executive.scenario import ScenarioError
     try:
         return World(scenario, initial=initial, goal=goal if goal is not None else getattr(args, "goal", None),
                      seed=args.seed if seed is None else seed, noise=noise_from(args),
