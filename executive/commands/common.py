@@ -50,8 +50,8 @@ def parse_initial(text: str | None) -> dict[str, str] | None:
 
 def known_scenarios() -> list[str]:
     """The scenario names `SCENARIO` accepts (besides a path to a scenario file)."""
-    from executive.scenario import SCENARIO_DIR
-    return sorted(p.stem for p in SCENARIO_DIR.glob("*.toml"))
+    from executive.scenario import scenario_names
+    return scenario_names()
 
 
 def scenario_help(what: str = "the world") -> str:

@@ -101,6 +101,7 @@ class LinkClient:
         self._session = zenoh.open(config if config is not None else make_config("client"))
         self._alive = False
         self._alive_changed = threading.Condition()
+        self._presence_listeners: list[Callable[[bool], None]] = []
         self._closed = False
         self._feedback: Subscription | None = None
         self._states: Subscription | None = None
@@ -116,8 +117,20 @@ class LinkClient:
 
     def _on_liveliness(self, sample: zenoh.Sample) -> None:
         with self._alive_changed:
-            self._alive = sample.kind == zenoh.SampleKind.PUT
+            was, self._alive = self._alive, sample.kind == zenoh.SampleKind.PUT
             self._alive_changed.notify_all()
+            listeners = list(self._presence_listeners) if was != self._alive else []
+        for listener in listeners:  # outside the lock: a listener may read daemon_alive
+            try:
+                listener(self._alive)
+            except Exception:  # a client's bug must not kill Zenoh's thread
+                log.warning("a presence listener failed", exc_info=True)
+
+    def on_presence(self, listener: Callable[[bool], None]) -> None:
+        """Call `listener(alive)` (in Zenoh's thread) whenever the daemon appears or goes away, so a
+        prompt can say "the daemon went away" at once instead of after a command's time-out."""
+        with self._alive_changed:
+            self._presence_listeners.append(listener)
 
     # ---- the daemon's presence -------------------------------------------------------------------
     @property
