@@ -5,16 +5,19 @@ from __future__ import annotations
 import sys
 
 from executive.errors import EXIT_INPUT, InputError
-from executive.commands.common import add_world_options, emit, make_world, open_library, scenario_arg
+from executive.commands.common import add_world_options, emit, make_world, open_library, scenario_arg, scenario_help
 from executive.session.script import ScriptError, read_script
 from executive.session.teaching import TeachingSession
 
 
 def register(sub) -> None:
     p = sub.add_parser("demonstrate", help="replay instruction scripts in fresh worlds and record them")
-    p.add_argument("scenario", help="scenario name (hanoi, box_sorting, …) or path to a scenario file")
-    p.add_argument("--script", required=True, help="JSON Lines file, one demonstration per line")
-    p.add_argument("--json", action="store_true", help="one JSON object per demonstration")
+    p.add_argument("scenario", metavar="SCENARIO", help=scenario_help("the world the scripts run in"))
+    p.add_argument("--script", required=True, metavar="FILE",
+                   help='JSON Lines file, one demonstration per line: {"task", "instructor", "initial",'
+                        ' "instructions": [...]} (see README)')
+    p.add_argument("--json", action="store_true", help="one JSON object per demonstration: {task, instructor, instructions, valid, bad,'
+                        ' undo, goal_reached, id, ...} instead of a summary line")
     p.add_argument("--show-tree", action="store_true", help="print the behaviour tree before running")
     p.add_argument("--verbose", "-v", action="store_true", help="print every instruction's outcome")
     add_world_options(p)

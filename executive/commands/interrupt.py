@@ -1,4 +1,4 @@
-"""`executive interrupt pause|resume|stop`."""
+"""`executive interrupt pause|resume|stop`: exit 0 when the daemon accepted it, 2 when refused."""
 
 from __future__ import annotations
 
@@ -6,8 +6,9 @@ from executive.commands.clients import add_client_options, one_shot
 
 
 def register(sub) -> None:
-    p = sub.add_parser("interrupt", help="pause, resume or stop the robot")
-    p.add_argument("action", choices=("pause", "resume", "stop"))
+    p = sub.add_parser("interrupt")
+    p.add_argument("action", choices=("pause", "resume", "stop"),
+                   help="pause: halt the motion (resume re-runs the halted step); stop: end the run or instruction")
     add_client_options(p)
     p.set_defaults(func=run)
 

@@ -11,7 +11,7 @@ from executive.errors import InputError
 def register(sub) -> None:
     p = sub.add_parser("log", help="print a demonstration's or execution's steps and events")
     p.add_argument("id", help="record id from `executive library` (e.g. demo-000001, exec-000002)")
-    p.add_argument("--json", action="store_true", help="the whole record as JSON")
+    p.add_argument("--json", action="store_true", help="the whole record (info, steps, events; a diagram version's document) as one JSON object")
     p.add_argument("--states", action="store_true", help="also print the state before each step")
     p.set_defaults(func=run)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import sys
 
-from executive.commands.common import add_world_options, noise_from, open_library, scenario_arg
+from executive.commands.common import add_world_options, noise_from, open_library, scenario_arg, scenario_help
 from executive.errors import InputError
 from executive.link import ConfigError, LinkError, add_arguments, config_from_args
 from executive.link.keys import DEFAULT_ROBOT
@@ -14,14 +14,31 @@ from executive.scenario import ScenarioError
 
 def register(sub) -> None:
     p = sub.add_parser("run", help="the daemon: load the scenario and serve the Zenoh interface")
-    p.add_argument("scenario")
-    p.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot name in the key prefix l3d/<robot> (default {DEFAULT_ROBOT})")
+    p.add_argument("scenario", metavar="SCENARIO", help=scenario_help("the world the daemon serves"))
+    p.add_argument("--robot", default=DEFAULT_ROBOT, metavar="NAME",
+                   help=f"the robot's name: the daemon serves the keys l3d/NAME/… and clients pick it with --robot"
+                        f" (default {DEFAULT_ROBOT})")
     p.add_argument("--speed", type=float, default=3.0,
                    help="real-time factor for motion, so people can watch and interrupt (default 3; 0 = as fast as possible)")
-    p.add_argument("--quiet", action="store_true", help="no log lines on stderr")
+    p.add_argument("--quiet", action="store_true", help="no log lines on stderr (errors only)")
+    p.add_argument("--verbose", "-v", action="store_true",
+                   help="developer diagnostics too (slow handlers, link details), with logger names")
     add_arguments(p, "daemon")
     add_world_options(p)
     p.set_defaults(func=run)
+
+
+def _logging(args) -> None:
+    """By default one line per command received (who, what, verdict) and real problems; `-v` adds the
+    developer diagnostics (e.g. a handler that was slow in Zenoh's callback thread)."""
+    if args.verbose:
+        logging.basicConfig(level=logging.INFO, stream=sys.stderr,
+                            format="%(asctime)s %(name)s %(levelname)s %(message)s")
+        logging.getLogger("executive").setLevel(logging.DEBUG)
+        return
+    logging.basicConfig(level=logging.ERROR, stream=sys.stderr, format="%(asctime)s %(message)s", datefmt="%H:%M:%S")
+    if not args.quiet:
+        logging.getLogger("executive.daemon.commands").setLevel(logging.INFO)
 
 
 def run(args) -> int:
@@ -32,8 +49,7 @@ def run(args) -> int:
     signals = ShutdownSignals()
     if args.speed < 0:
         raise InputError("--speed must be >= 0 (0 = as fast as possible)")
-    logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, stream=sys.stderr,
-                        format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    _logging(args)
     scenario = scenario_arg(args.scenario)
     try:
         config = config_from_args(args, "daemon")

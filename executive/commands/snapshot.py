@@ -8,16 +8,16 @@ import zlib
 import numpy as np
 
 from executive.errors import InputError
-from executive.commands.common import add_world_options, make_world, parse_initial, scenario_arg
+from executive.commands.common import add_world_options, make_world, parse_initial, scenario_arg, scenario_help
 
 
 def register(sub) -> None:
     p = sub.add_parser("snapshot", help="write the robot's head-camera view as a PNG")
-    p.add_argument("scenario")
-    p.add_argument("--out", required=True, help="PNG file to write")
-    p.add_argument("--initial", help="JSON object: movable object → fixture")
-    p.add_argument("--width", type=int, default=320)
-    p.add_argument("--height", type=int, default=240)
+    p.add_argument("scenario", metavar="SCENARIO", help=scenario_help("the world to look at"))
+    p.add_argument("--out", required=True, metavar="FILE.png", help="PNG file to write")
+    p.add_argument("--initial", metavar="JSON", help='JSON object movable object → fixture, e.g. {"blue disk": "middle peg"}')
+    p.add_argument("--width", type=int, default=320, metavar="PX", help="image width in pixels, 16..4096 (default 320)")
+    p.add_argument("--height", type=int, default=240, metavar="PX", help="image height in pixels, 16..4096 (default 240)")
     add_world_options(p)
     p.set_defaults(func=run)
 

@@ -1,34 +1,53 @@
 """`executive teach [SCENARIO] [INSTRUCTION]`: teach a running daemon, one-shot or at a prompt.
 
-At the prompt, lines are instructions; `:start TASK`, `:undo`, `:finish`, `:abort`, `:quit` control
-the demonstration. Tab completes verbs and the scenario's object names.
+At the prompt, lines are instructions; `:start [TASK]` begins a demonstration in a fresh world (the
+scenario's start state: the world is reset, and the prompt says so), `:here [TASK]` begins one in the
+world as it is now (the protocol's `initial`), `:undo`, `:finish`, `:abort`, `:quit` control it. Tab
+completes verbs and the scenario's names. If the daemon goes away, the prompt says so at once
+(liveliness), not after a command's time-out.
+
+One-shot exit codes: 0 the instruction succeeded, 2 it was refused (not an instruction of this world, or
+a precondition failed so nothing moved: the script is wrong), 4 it was accepted but failed while running.
 """
 
 from __future__ import annotations
 
 import sys
 
-from executive.commands.clients import add_client_options, connect, send, wait_result
-from executive.errors import EXIT_FAILED, InputError
+from executive.commands.clients import add_client_options, connect, gone_text, send, wait_result
+from executive.commands.common import scenario_help
+from executive.errors import EXIT_FAILED, EXIT_INPUT, InputError
+
+CONTROLS = ("start", "here", "undo", "finish", "abort")
+BANNER = ("instructions, or :start [TASK] (a fresh world)  :here [TASK] (from the world as it is)"
+          "  :undo  :finish  :abort  :quit")
 
 
 def register(sub) -> None:
-    p = sub.add_parser("teach", help="send instructions to a running daemon (prompt, or one instruction)")
-    p.add_argument("scenario", nargs="?", help="scenario for completion of verbs and objects (e.g. hanoi)")
-    p.add_argument("instruction", nargs="?", help="one instruction to send, then exit")
+    p = sub.add_parser("teach", epilog=BANNER.replace("instructions, or", "At the prompt: instructions, or"))
+    p.add_argument("scenario", nargs="?", metavar="SCENARIO",
+                   help="the daemon's world, for Tab completion of verbs and names and :start's task: "
+                        + scenario_help("").split(": ", 1)[1])
+    p.add_argument("instruction", nargs="?", metavar="INSTRUCTION",
+                   help="one instruction to send; wait for its result, then exit (0 success, 2 refused, 4 failed)")
     p.add_argument("--task", help="task name for :start (default: the scenario's)")
     add_client_options(p)
     p.set_defaults(func=run)
 
 
-def _completer(scenario):
-    from executive.scenario import load_scenario
+def _lexicon(scenario):
+    if not scenario:
+        return None
+    from executive.scenario import ScenarioError, load_scenario
     try:
-        lex = load_scenario(scenario).lexicon() if scenario else None
-    except Exception:
-        lex = None
-    words = sorted(set((lex.verbs if lex else ()) + tuple(sorted(lex.names)) if lex else ()) |
-                   {":start", ":undo", ":finish", ":abort", ":quit", "on", "in"})
+        return load_scenario(scenario).lexicon()
+    except ScenarioError as exc:
+        raise InputError(str(exc)) from exc
+
+
+def _completer(lex):
+    words = sorted(set((lex.verbs + tuple(sorted(lex.names))) if lex else ()) |
+                   {f":{c}" for c in CONTROLS} | {":quit", "on", "in"})
 
     def complete(text, state):
         import readline
@@ -40,57 +59,100 @@ def _completer(scenario):
 
 
 def run(args) -> int:
+    lex = _lexicon(args.scenario)
     client = connect(args)
     try:
         if args.instruction:
             verdict = send(client, "instruction", {"text": args.instruction, "instructor": args.instructor}, args.timeout)
             if not verdict["ok"]:
-                print(f"refused: {verdict['error']}", file=sys.stderr)
-                return EXIT_FAILED
+                print(f"executive teach: refused: {verdict['error']}", file=sys.stderr)
+                return EXIT_INPUT
             final = wait_result(client, verdict["id"], max(args.timeout, 120.0))
             return 0 if final["kind"] == "success" else EXIT_FAILED
-        return _prompt(client, args)
+        return _prompt(client, args, lex)
     finally:
         client.close()
 
 
-def _prompt(client, args) -> int:
+def current_initial(state: dict, lex) -> dict[str, str]:
+    """The `initial` that recreates the world a state publication describes (movable object → fixture);
+    InputError if an object is held (a demonstration starts with every object resting somewhere)."""
+    if lex is not None and lex.objects:
+        objects = {k: v for k, v in state.items() if k in lex.objects}
+    else:  # no scenario given: every feature but the robot's and the grippers' own
+        objects = {k: v for k, v in state.items() if k != "robot" and not k.endswith(" gripper")}
+    held = sorted(k for k, v in objects.items() if isinstance(v, str) and v.endswith("gripper"))
+    if held:
+        raise InputError(f"{', '.join(held)} {'is' if len(held) == 1 else 'are'} held; put "
+                         f"{'it' if len(held) == 1 else 'them'} down first (a demonstration starts with every"
+                         " object resting on a fixture), or :start in a fresh world")
+    return {k: str(v) for k, v in objects.items()}
+
+
+def _prompt(client, args, lex) -> int:
     try:
         import readline
-        readline.set_completer(_completer(args.scenario))
+        readline.set_completer(_completer(lex))
         readline.set_completer_delims("")
         readline.parse_and_bind("tab: complete")
     except ImportError:  # pragma: no cover - no readline on this platform
         pass
+
+    def presence(alive: bool) -> None:
+        if alive:
+            print(f"\n[the daemon for robot '{args.robot}' is back]", file=sys.stderr, flush=True)
+        else:
+            print(f"\n[{gone_text(client)}; commands cannot be sent until it is back]", file=sys.stderr, flush=True)
+    client.on_presence(presence)
+    states = client.states()
+    last_state: dict | None = None
     task = args.task or args.scenario
-    print("instructions, or :start [TASK] :undo :finish :abort :quit", file=sys.stderr)
+    print(BANNER, file=sys.stderr)
     while True:
         try:
             line = input("teach> ").strip()
         except EOFError:
             return 0
+        for s in states.drain():
+            last_state = s.get("state")
         if not line:
             continue
         if line == ":quit":
             return 0
-        if line.startswith(":"):
-            action, _, rest = line[1:].partition(" ")
-            if action not in ("start", "undo", "finish", "abort"):
-                print(f"unknown command :{action}; valid: :start :undo :finish :abort :quit", file=sys.stderr)
-                continue
-            payload = {"action": action, "instructor": args.instructor}
-            if action == "start":
-                if not (rest or task):
-                    print(":start needs a task name (or give SCENARIO/--task)", file=sys.stderr)
-                    continue
-                payload["task"] = rest or task
-            verdict = send(client, "demonstration", payload, args.timeout)
-        else:
-            verdict = send(client, "instruction", {"text": line, "instructor": args.instructor}, args.timeout)
-        if not verdict["ok"]:
-            print(f"refused: {verdict['error']}")
+        if not client.daemon_alive:
+            print(f"not sent: {gone_text(client)}; start it again (`executive run …`) and this prompt"
+                  " reconnects by itself", file=sys.stderr)
             continue
         try:
+            if line.startswith(":"):
+                action, _, rest = line[1:].partition(" ")
+                if action not in CONTROLS:
+                    print(f"unknown command :{action}; valid: {' '.join(':' + c for c in CONTROLS)} :quit", file=sys.stderr)
+                    continue
+                payload = {"action": "start" if action == "here" else action, "instructor": args.instructor}
+                if action in ("start", "here"):
+                    if not (rest.strip() or task):
+                        print(f":{action} needs a task name (or give SCENARIO/--task)", file=sys.stderr)
+                        continue
+                    payload["task"] = rest.strip() or task
+                    if action == "here":
+                        if last_state is None:
+                            print(":here needs the world as it is, and no state has arrived yet; send an instruction"
+                                  " first, or :start in a fresh world", file=sys.stderr)
+                            continue
+                        payload["initial"] = current_initial(last_state, lex)
+                verdict = send(client, "demonstration", payload, args.timeout)
+                if verdict["ok"] and action == "start":
+                    print(f"the world was reset to {payload['task']}'s start state for this demonstration"
+                          " (:here starts one from the world as it is instead)")
+                elif verdict["ok"] and action == "here":
+                    print("the demonstration starts from the world as it was: "
+                          + ", ".join(f"{k} on {v}" for k, v in payload["initial"].items()))
+            else:
+                verdict = send(client, "instruction", {"text": line, "instructor": args.instructor}, args.timeout)
+            if not verdict["ok"]:
+                print(f"refused: {verdict['error']}")
+                continue
             wait_result(client, verdict["id"], 120.0)
         except InputError as exc:
-            print(exc)
+            print(exc, file=sys.stderr)

@@ -1,27 +1,41 @@
-"""`executive watch`: print feedback and state as they arrive (Ctrl-C to stop)."""
+"""`executive watch`: print feedback and state as they arrive (Ctrl-C to stop).
+
+The daemon's liveliness is watched too: when it goes away (stopped or killed) watch says so at once
+and keeps waiting for it to come back.
+"""
 
 from __future__ import annotations
 
 import json
+import sys
 
-from executive.commands.clients import add_client_options, connect, next_message, print_feedback
+from executive.commands.clients import add_link_options, connect, gone_text, next_message, print_feedback
 
 
 def register(sub) -> None:
-    p = sub.add_parser("watch", help="print a running daemon's feedback and state as they arrive")
-    p.add_argument("--json", action="store_true", help="one JSON object per message, tagged with its key")
+    p = sub.add_parser("watch")
+    p.add_argument("--json", action="store_true",
+                   help='one JSON object per message, tagged with its key ({"key": "feedback" | "state" |'
+                        ' "alive", ...})')
     p.add_argument("--no-state", action="store_true", help="feedback only")
-    p.add_argument("--count", type=int, default=0, help="exit after this many feedback messages (0: never)")
-    add_client_options(p)
+    p.add_argument("--count", type=int, default=0, metavar="N",
+                   help="exit after this many feedback messages (0: never)")
+    add_link_options(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     client = connect(args)
     seen = 0
+
+    def presence(alive: bool) -> None:
+        if args.json:
+            print(json.dumps({"key": "alive", "alive": alive}), flush=True)
+        print(f"[the daemon for robot '{args.robot}' is back]" if alive else
+              f"[{gone_text(client)}; waiting for it to come back]", file=sys.stderr, flush=True)
     try:
+        client.on_presence(presence)
         fb, st = client.feedback(), client.states()
-        import sys
         print(f"watching l3d/{args.robot} feedback and state (Ctrl-C to stop)", file=sys.stderr, flush=True)
         while args.count == 0 or seen < args.count:
             msg = next_message(fb, 0.05)

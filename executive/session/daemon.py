@@ -19,6 +19,7 @@ import time
 from dataclasses import dataclass, field
 
 from executive.hw.perception import perceive
+from executive.language import parse_option
 from executive.hw.world import World
 from executive.link import LinkServer, Verdict
 from executive.memory import Library
@@ -28,6 +29,8 @@ from executive.session.learning import NothingToLearn, load_policy, saver, subta
 from executive.session.teaching import TeachingSession
 
 log = logging.getLogger("executive.daemon")
+#: one line per command received (who, what, verdict): what the daemon's terminal shows by default
+commands_log = logging.getLogger("executive.daemon.commands")
 TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 
 #: how long a Zenoh callback waits for the main thread's verdict before giving up
@@ -138,6 +141,7 @@ class Daemon:
             verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
         slot.verdict = verdict
         slot.done.set()
+        commands_log.info("%s", _command_line(slot.kind, slot.request, verdict))
         if TRACE:
             log.warning("trace %s: queued %.3f ms, processed %.3f ms", slot.kind, (t0 - slot.received) * 1e3,
                         (time.perf_counter() - t0) * 1e3)
@@ -305,7 +309,9 @@ class Daemon:
             self.feedback("error", None, f"correction refused: {error}", {"reason": error})
             return Verdict.reject(error)
         ref = self._id("cmd")
-        self.feedback("ack", ref, f"ack: correction {req.text}", {"correction": req.text, "instructor": req.instructor})
+        understood = parse_option(req.text, self.scenario.lexicon()).text  # the canonical form applied
+        self.feedback("ack", ref, f"ack: correction {understood}",
+                      {"correction": understood, "instructor": req.instructor, "run": self.run_ref})
         return Verdict.accept(ref)
 
     def _on_interrupt(self, req) -> Verdict:
@@ -441,3 +447,14 @@ class Daemon:
         self.world.close()
         self.library.close()
 
+
+
+def _command_line(kind: str, request, verdict: Verdict) -> str:
+    """'p01 instruction "pick up the blue disk": accepted cmd-3' — who, what, verdict."""
+    who = getattr(request, "instructor", None) or "someone"
+    what = getattr(request, "text", None)
+    if what is None:
+        parts = [getattr(request, name, None) for name in ("action", "task", "name")]
+        what = " ".join(str(p) for p in parts if p)
+    result = f"accepted {verdict.id}" if verdict.ok else f"refused: {verdict.error}"
+    return f"{who} {kind} \"{what}\": {result}"
