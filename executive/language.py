@@ -4,6 +4,14 @@ The seed's second-generation language (section 5.4.1.1): an imperative sentence 
 feature, an optional preposition and reference, and (for pour and wait) an amount. Parsing is
 driven by the verb; object names are checked against a `Lexicon` (the scenario's names) when one
 is given, so a typo gets the nearest valid names instead of a silent miss.
+
+People do not type the canonical forms (issue 15): they write `Pick up the blue disk.`, `grab the
+knife`, `put the cup onto the table`, `put down the cup on the table` or `put newspaper down in trash`
+(the seed's own examples, Figure 5.3), `pour olive oil into sauce pan 2tbs` (Figure 6.12). So before
+the verb-driven parse a sentence is tidied (case, spaces, trailing punctuation, "please"), phrasal
+orders are brought into the canonical order, and in every name slot a leading article is dropped;
+verbs, relations and units have synonyms. The canonical text of the result (`Instruction.text`) is
+what gets recorded and echoed, and parsing a canonical text gives it back unchanged.
 """
 
 from __future__ import annotations
@@ -16,17 +24,38 @@ from executive.vocabulary import GRIPPERS, VERBS, Instruction, SubtaskCall
 
 #: synonyms a person may type → canonical verb
 VERB_SYNONYMS: dict[str, str] = {
-    "go to": "move to", "goto": "move to", "move": "move to", "drive to": "move to",
-    "pickup": "pick up", "grab": "pick up", "grasp": "pick up", "take": "pick up",
-    "place": "put", "drop": "put",
+    "go to": "move to", "goto": "move to", "move": "move to", "drive to": "move to", "walk to": "move to",
+    "navigate to": "move to", "head to": "move to", "approach": "move to", "move over to": "move to",
+    "pickup": "pick up", "grab": "pick up", "grasp": "pick up", "take": "pick up", "get": "pick up",
+    "lift": "pick up", "take hold of": "pick up",
+    "place": "put", "drop": "put", "set": "put", "lay": "put",
     "switch on": "turn on", "switch off": "turn off",
-    "finished": "done", "finish": "done",
+    "mix": "stir", "cut": "chop", "dice": "chop", "slice": "chop",
+    "pour out": "pour", "wait for": "wait",
+    "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
 }
+
+#: words a person may put before a name; dropped when the name is not found with them
+ARTICLES = ("the", "a", "an", "your", "that", "this")
+
+#: relation words `put` takes → canonical relation (longest first when splitting)
+RELATION_SYNONYMS: dict[str, str] = {
+    "on": "on", "onto": "on", "on to": "on", "on top of": "on", "upon": "on",
+    "in": "in", "into": "in", "inside": "in", "inside of": "in",
+    "left of": "left of", "to the left of": "left of", "right of": "right of", "to the right of": "right of",
+}
+
+#: unit words → canonical unit
+_UNITS = {"tbsp": "tbsp", "tbs": "tbsp", "tbsps": "tbsp", "tablespoon": "tbsp", "tablespoons": "tbsp",
+          "cup": "cup", "cups": "cup", "min": "min", "mins": "min", "minute": "min", "minutes": "min",
+          "s": "s", "sec": "s", "secs": "s", "second": "s", "seconds": "s"}
 
 AMOUNT_UNITS = ("tbsp", "cup")
 DURATION_UNITS = ("min", "s")
-_AMOUNT_RE = re.compile(r"^(?:(\d+)/(\d+)|(\d+(?:\.\d+)?))\s+(tbsp|cup)s?$")
-_DURATION_RE = re.compile(r"^(\d+(?:\.\d+)?)\s+(min|s)$")
+_AMOUNT_RE = re.compile(r"^(?:(\d+)/(\d+)|(\d+(?:\.\d+)?))\s*(tbsps?|tbs|tablespoons?|cups?)\.?$")
+_DURATION_RE = re.compile(r"^(?:for )?(\d+(?:\.\d+)?)\s*(mins?|minutes?|s|secs?|seconds?)\.?$")
+#: an amount at the end of a pour sentence (the number may touch its unit: `2tbs`, as in Figure 6.12)
+_AMOUNT_TAIL = r"(all|\d+(?:\.\d+)?(?:/\d+)?\s*(?:tbsps?|tbs|tablespoons?|cups?)\.?)"
 _CALL_RE = re.compile(r"^([a-z_][a-z0-9_]*)\s*\((.*)\)$", re.IGNORECASE)
 
 VALID_AMOUNTS_TEXT = "N tbsp, N cup, N/M cup or all (e.g. 2 tbsp, 1/2 cup, all)"
@@ -113,8 +142,8 @@ def parse_amount(text: str) -> str:
     if num is not None:
         if int(den) == 0:
             raise LanguageError(f"invalid amount '{text}': zero denominator; valid amounts: {VALID_AMOUNTS_TEXT}")
-        return f"{int(num)}/{int(den)} {unit}"
-    return f"{_num(whole)} {unit}"
+        return f"{int(num)}/{int(den)} {_UNITS[unit]}"
+    return f"{_num(whole)} {_UNITS[unit]}"
 
 
 def amount_value(amount: str) -> tuple[float, str] | None:
@@ -132,7 +161,7 @@ def parse_duration(text: str) -> str:
     m = _DURATION_RE.match(normalise(text))
     if not m:
         raise LanguageError(f"invalid duration '{text}'; valid durations: {VALID_DURATIONS_TEXT}")
-    return f"{_num(m.group(1))} {m.group(2)}"
+    return f"{_num(m.group(1))} {_UNITS[m.group(2)]}"
 
 
 def duration_seconds(amount: str) -> float:
@@ -145,17 +174,53 @@ def _num(text: str) -> str:
     return str(int(value)) if value.is_integer() else text
 
 
+_TRAILING = re.compile(r"[\s.!?,;:]+$")
+_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay),?\s+|,?\s+please$")
+#: phrasal orders → the canonical order (pattern on tidied text, replacement)
+_REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
+    (r"^pick (?!up\b)(.+?) up\b(.*)$", r"pick up \1\2"),  # pick the cup up (with …)
+    (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
+    (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
+    (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
+))
+
+
+def tidy(text: str) -> str:
+    """Case, runs of spaces, trailing punctuation and a polite 'please' do not matter."""
+    t = normalise(text)
+    for _ in range(3):
+        t = _TRAILING.sub("", _PLEASE.sub("", t)).strip()
+    return t
+
+
+def _bare(name: str) -> str:
+    """A name slot without a leading article (`the blue disk` → `blue disk`)."""
+    words = name.split(" ")
+    while len(words) > 1 and words[0] in ARTICLES:
+        words = words[1:]
+    return " ".join(words)
+
+
 def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid."""
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
-    t = normalise(text)
+    t = tidy(text)
+    if not t:
+        raise LanguageError(f"'{text}' is not an instruction; an instruction starts with a verb: " + ", ".join(VERBS))
+    for pattern, replacement in _REPHRASE:
+        t = pattern.sub(replacement, t)
     verb, rest = _split_verb(t, lex.verbs)
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
-        if not name:
+        if not name or name in ARTICLES:
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
+        pool = lex.objects if movable else lex.names
+        if pool and name.lower() not in {n.lower() for n in pool}:
+            name = _bare(name)  # the scenario's own name wins over dropping an article
+        elif not pool:
+            name = _bare(name)
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":
@@ -166,27 +231,32 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
         return Instruction("move to", obj(rest, "place or object"))
     if verb == "pick up":
         gripper = None
-        m = re.match(r"^(.*) with (left|right)(?: gripper| hand| arm)?$", rest)
+        m = re.match(r"^(.*) (?:with|using|in) (?:the |your |its |my )?(left|right)(?: gripper| hand| arm)?$", rest)
         if m:
             rest, gripper = m.group(1), f"{m.group(2)} gripper"
         elif " with " in rest:
             raise LanguageError(f"unknown gripper in '{text}'; valid: with {' | with '.join(GRIPPERS)}")
         return Instruction("pick up", obj(rest, "object", movable=True), gripper=gripper)
     if verb == "put":
-        if rest.endswith(" down"):
-            return Instruction("put", obj(rest[: -len(" down")], "object", movable=True), "down")
-        m = _split_relation(rest, ("left of", "right of", "on", "in", "into", "onto", "inside"))
+        down_first = rest.startswith("down ")  # put down the cup [on the table] (Figure 5.3's wording)
+        if down_first:
+            rest = rest[len("down "):]
+        m = _split_relation(rest, tuple(RELATION_SYNONYMS))
+        if m is None and (down_first or rest.endswith(" down")):
+            return Instruction("put", obj(rest if down_first else rest[: -len(" down")], "object", movable=True), "down")
+        if m is not None and m[0].endswith(" down"):  # put X down on Y (the seed's `put newspaper down in trash`)
+            m = (m[0][: -len(" down")], m[1], m[2])
         if m is None:
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
                 f" got '{text}'")
         x, rel, y = m
-        rel = {"onto": "on", "into": "in", "inside": "in"}.get(rel, rel)
+        rel = RELATION_SYNONYMS[rel]
         return Instruction("put", obj(x, "object", movable=True), rel, obj(y, "reference"))
     if verb == "pour":
-        m = re.match(r"^(.+?) into (.+?) (all|\d+(?:\.\d+)?(?:/\d+)? \S+)$", rest)
+        m = re.match(r"^(.+?) (?:into|in|onto) (.+?) " + _AMOUNT_TAIL + "$", rest)
         if not m:
-            m2 = re.match(r"^(.+?) into (.+)$", rest)
+            m2 = re.match(r"^(.+?) (?:into|in|onto) (.+)$", rest)
             if m2 and lex.names and m2.group(2) not in {n.lower() for n in lex.names}:
                 # the reference is known except for a trailing amount that did not parse
                 for name in sorted(lex.names, key=len, reverse=True):
@@ -207,7 +277,7 @@ def _split_relation(rest: str, relations: tuple[str, ...]) -> tuple[str, str, st
     best: tuple[int, str] | None = None
     for rel in relations:
         idx = rest.find(f" {rel} ")
-        if idx > 0 and (best is None or idx < best[0]):
+        if idx > 0 and (best is None or idx < best[0] or idx == best[0] and len(rel) > len(best[1])):
             best = (idx, rel)
     if best is None:
         return None
@@ -224,12 +294,14 @@ def _call_argument(text: str, lex: Lexicon) -> str:
             return parse_amount(text)
         except LanguageError:
             pass
+        if _bare(text.lower()) != text.lower():  # fetch_put(the blue disk, the right peg)
+            return lex.canonical(_bare(text.lower()), "argument")
         raise
 
 
 def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | SubtaskCall:
     """An instruction, or a subtask call `name(arg, arg)`."""
-    m = _CALL_RE.match(text.strip())
+    m = _CALL_RE.match(_TRAILING.sub("", text.strip()))
     if m:
         args = tuple(a.strip() for a in m.group(2).split(",") if a.strip())
         lex = lexicon or Lexicon()
