@@ -149,6 +149,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # `executive show hanoi | head`: the reader had enough
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except ExecutiveError as exc:
         if exc.exit_code == EXIT_INPUT:
             print(f"executive {args.command}: {exc}", file=sys.stderr)

@@ -214,7 +214,7 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
     verb, rest = _split_verb(t, lex.verbs)
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
-        if not name or name in ARTICLES:
+        if not name:
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
         pool = lex.objects if movable else lex.names
         if pool and name.lower() not in {n.lower() for n in pool}:

@@ -16,8 +16,8 @@ def register(sub) -> None:
     p.add_argument("--script", required=True, metavar="FILE",
                    help='JSON Lines file, one demonstration per line: {"task", "instructor", "initial",'
                         ' "instructions": [...]} (see README)')
-    p.add_argument("--json", action="store_true", help="one JSON object per demonstration: {task, instructor, instructions, valid, bad,'
-                        ' undo, goal_reached, id, ...} instead of a summary line")
+    p.add_argument("--json", action="store_true", help="one JSON object per demonstration: {task, instructor, instructions, valid, bad,"
+                        " undo, goal_reached, id, ...} instead of a summary line")
     p.add_argument("--show-tree", action="store_true", help="print the behaviour tree before running")
     p.add_argument("--verbose", "-v", action="store_true", help="print every instruction's outcome")
     add_world_options(p)

@@ -10,7 +10,7 @@ from executive.errors import InputError
 
 def register(sub) -> None:
     p = sub.add_parser("log", help="print a demonstration's or execution's steps and events")
-    p.add_argument("id", help="record id from `executive library` (e.g. demo-000001, exec-000002)")
+    p.add_argument("id", metavar="ID", help="any id `executive library` lists: demo-000001, exec-000002, diag-hanoi-v3")
     p.add_argument("--json", action="store_true", help="the whole record (info, steps, events; a diagram version's document) as one JSON object")
     p.add_argument("--states", action="store_true", help="also print the state before each step")
     p.set_defaults(func=run)
@@ -19,6 +19,8 @@ def register(sub) -> None:
 def run(args) -> int:
     library = open_library(args)
     try:
+        if args.id.startswith("diag-"):
+            return _diagram(library, args)
         try:
             record = library.record(args.id)
         except ValueError as exc:
@@ -59,3 +61,30 @@ def _event(e: dict) -> None:
         print(f"       ! correction by {data.get('instructor')}: {data.get('text')} ({what})")
     else:
         print(f"       · {e['kind']} {json.dumps(data, sort_keys=True)}")
+
+
+def _diagram(library, args) -> int:
+    """A diagram version: who made it, when, from what; the stored document with --json."""
+    import datetime
+
+    from executive.memory.diagrams import diagram_id
+    for name in library.diagram_names():
+        for v in library.diagram_versions(name):
+            if diagram_id(name, v["version"]) != args.id:
+                continue
+            found = library.load_diagram(name, version=v["version"])
+            assert found is not None
+            if args.json:
+                print(json.dumps({"id": args.id, "kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
+                return 0
+            when = datetime.datetime.fromtimestamp(v["created"]).strftime("%Y-%m-%d %H:%M:%S")
+            who = f"instructor {v['instructor']}'s own" if v["instructor"] else "shared"
+            print(f"{args.id}: {v['kind']} diagram {name} version {v['version']} ({who}), saved {when}")
+            for key, value in sorted((v.get("meta") or {}).items()):
+                print(f"  {key}: {value}")
+            print(f"  structure and tables: executive show {name} --version {v['version']}"
+                  + (f" --instructor {v['instructor']}" if v["instructor"] else ""))
+            return 0
+    known = [diagram_id(n, v["version"]) for n in library.diagram_names() for v in library.diagram_versions(n)]
+    raise InputError(f"unknown diagram id {args.id!r}; diagram ids in the library: "
+                     + (", ".join(known[:8]) + (f" (and {len(known) - 8} more)" if len(known) > 8 else "") if known else "none"))

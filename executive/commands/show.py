@@ -1,36 +1,105 @@
-"""`executive show TASK`: the diagram's structure and tables (Figure 4.2(d) style), or dot/bifxml."""
+"""`executive show NAME`: a learned diagram's structure and tables (Figure 4.2(d) style), or dot/bifxml/json.
+
+NAME is a task (its policy: the task's own diagram first, then each subtask diagram it calls) or a
+subtask on its own (`show fetch_put`). Every format prints one document: `dot` one `digraph` per
+diagram, each named after it; `json` one object `{"name", "version", "diagrams": {name: diagram}}`
+with the task first; `bifxml` one BIF file with one named NETWORK per diagram.
+"""
 
 from __future__ import annotations
 
+import json
+import re
+
 from executive.commands.common import open_library
 from executive.errors import InputError
-from executive.session.learning import NothingToLearn, load_policy
+
+PART_FORMAT = "executive.policy-part"  # a subtask's diagram stored on its own (decision/hierarchy.py)
 
 
 def register(sub) -> None:
-    p = sub.add_parser("show", help="print a learned diagram's structure and tables")
-    p.add_argument("task")
-    p.add_argument("--version", type=int, help="a stored version (default: the newest)")
-    p.add_argument("--format", choices=("text", "dot", "bifxml", "json"), default="text")
+    p = sub.add_parser("show")
+    p.add_argument("task", metavar="NAME", help="a task (e.g. hanoi) or a subtask (e.g. fetch_put) from `executive library`")
+    p.add_argument("--version", type=int, metavar="N", help="a stored version (default: the newest shared one)")
+    p.add_argument("--instructor", help="that instructor's own policy instead of the shared one")
+    p.add_argument("--diagram", metavar="NAME", help="only this diagram of the task's policy (e.g. fetch_put)")
+    p.add_argument("--format", choices=("text", "dot", "bifxml", "json"), default="text",
+                   help="text: structure and tables; dot: Graphviz; bifxml: BIF 0.3 XML; json: the stored documents")
     p.set_defaults(func=run)
+
+
+def _diagrams(library, args):
+    """(version, {name: InfluenceDiagram}) with the task's own diagram first, plus subtask signatures."""
+    from executive.session.learning import NothingToLearn, load_policy
+    found = library.load_diagram(args.task, version=args.version, instructor=args.instructor)
+    if found is not None and json.loads(found[1]).get("format") == PART_FORMAT:
+        from executive.decision import io
+        part = json.loads(found[1])
+        signature = _signature(part)
+        return found[0], {part["name"]: io.from_dict(part["diagram"])}, {part["name"]: signature}
+    try:
+        policy = load_policy(library, args.task, version=args.version, instructor=args.instructor)
+    except NothingToLearn as exc:
+        known = ", ".join(library.diagram_names()) or "none yet"
+        raise InputError(f"{exc}; diagrams in the library: {known}") from exc
+    version = found[0] if found is not None and args.version is None and args.instructor else args.version
+    if version is None:
+        shared = [v["version"] for v in library.diagram_versions(args.task) if v["instructor"] is None]
+        version = max(shared) if shared else None
+    diagrams = dict(policy.diagrams)
+    task = getattr(policy, "task", args.task)
+    ordered = {task: diagrams.pop(task)} if task in diagrams else {}
+    ordered.update(sorted(diagrams.items()))
+    subtasks = getattr(policy, "subtasks", {}) or {}
+    return version, ordered, {n: s.signature for n, s in subtasks.items()}
+
+
+def _signature(part: dict) -> str:
+    sub = part.get("subtask") or {}
+    params = sub.get("parameters") or sub.get("params")
+    return f"{part['name']}({', '.join(params)})" if params else part["name"]
 
 
 def run(args) -> int:
     library = open_library(args)
     try:
-        policy = load_policy(library, args.task, version=args.version)
-    except (NothingToLearn, ValueError) as exc:
-        raise InputError(str(exc)) from exc
+        try:
+            version, diagrams, signatures = _diagrams(library, args)
+        except ValueError as exc:
+            raise InputError(str(exc)) from exc
     finally:
         library.close()
-    for name, diagram in policy.diagrams.items():
-        if args.format == "dot":
-            print(diagram.to_dot())
-        elif args.format == "bifxml":
-            print(diagram.to_bifxml())
-        elif args.format == "json":
-            print(diagram.to_json())
-        else:
-            print(f"== {name} ==")
+    if args.diagram is not None:
+        if args.diagram not in diagrams:
+            raise InputError(f"--diagram {args.diagram!r} is not part of {args.task}'s policy; its diagrams: "
+                             + ", ".join(diagrams))
+        diagrams = {args.diagram: diagrams[args.diagram]}
+    if args.format == "dot":
+        for name, diagram in diagrams.items():
+            print(re.sub(r"^digraph \w+", f"digraph {json.dumps(name)}", diagram.to_dot(), count=1))
+    elif args.format == "json":
+        print(json.dumps({"name": args.task, "version": version, "instructor": args.instructor,
+                          "diagrams": {n: json.loads(d.to_json()) for n, d in diagrams.items()}}))
+    elif args.format == "bifxml":
+        print(_one_bif(diagrams))
+    else:
+        for name, diagram in diagrams.items():
+            title = signatures.get(name, name)
+            print(f"== {title} ==" + ("" if name in signatures else f" (task{', version ' + str(version) if version else ''})"))
             print(diagram.show())
     return 0
+
+
+def _one_bif(diagrams) -> str:
+    """One BIF 0.3 document holding each diagram as a NETWORK named after it."""
+    networks = []
+    for name, diagram in diagrams.items():
+        text = diagram.to_bifxml()
+        m = re.search(r"<NETWORK>(.*)</NETWORK>", text, re.S)
+        body = m.group(1) if m else text
+        networks.append(f"<NETWORK>\n<NAME>{_xml(name)}</NAME>{body}</NETWORK>")
+    return '<?xml version="1.0" ?>\n<BIF VERSION="0.3">\n' + "\n".join(networks) + "\n</BIF>"
+
+
+def _xml(text: str) -> str:
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
