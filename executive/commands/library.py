@@ -14,7 +14,7 @@ def register(sub) -> None:
     p.add_argument("action", nargs="*", metavar="ACTION", help="stats TASK | rename OLD NEW")
     p.add_argument("--task", help="only this task's records")
     p.add_argument("--kind", choices=("demonstration", "execution", "diagram"), help="only records of this kind")
-    p.add_argument("--json", action="store_true", help="one JSON object per record (PROTOCOL.md)")
+    p.add_argument("--json", action="store_true", help="one JSON object per record; its fields: README.md, section JSON outputs")
     p.set_defaults(func=run)
 
 

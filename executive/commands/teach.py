@@ -45,6 +45,13 @@ def _lexicon(scenario):
         raise InputError(str(exc)) from exc
 
 
+def _is_scenario(text: str) -> bool:
+    import os
+
+    from executive.commands.common import known_scenarios
+    return text in known_scenarios() or text.endswith(".toml") or os.path.isfile(text)
+
+
 def _completer(lex):
     words = sorted(set((lex.verbs + tuple(sorted(lex.names))) if lex else ()) |
                    {f":{c}" for c in CONTROLS} | {":quit", "on", "in"})
@@ -59,6 +66,8 @@ def _completer(lex):
 
 
 def run(args) -> int:
+    if args.instruction is None and args.scenario and not _is_scenario(args.scenario):
+        args.instruction, args.scenario = args.scenario, None  # `teach "pick up red disk"`: no SCENARIO given
     lex = _lexicon(args.scenario)
     client = connect(args)
     try:
