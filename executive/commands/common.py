@@ -63,9 +63,10 @@ def emit(obj: Any) -> None:
     sys.stdout.flush()
 
 
-def add_world_options(p) -> None:
+def add_world_options(p, *, window_flag: str = "--gui") -> None:
     p.add_argument("--goal", help="which of the scenario's goals (e.g. box_sorting: 'sheet 2'; default: the scenario's)")
-    p.add_argument("--gui", action="store_true", help="open a PyBullet window (needs a display)")
+    # `run` spells it --window: there --gui serves the teaching page (PROTOCOL.md)
+    p.add_argument(window_flag, dest="gui", action="store_true", help="open a PyBullet window (needs a display)")
     p.add_argument("--grasp-failure", type=float, default=0.0, metavar="P",
                    help="seeded probability that a grasp slips (reliability tests; default 0)")
     p.add_argument("--misdetection", type=float, default=0.0, metavar="P",

@@ -23,8 +23,13 @@ def register(sub) -> None:
     p.add_argument("--quiet", action="store_true", help="no log lines on stderr (errors only)")
     p.add_argument("--verbose", "-v", action="store_true",
                    help="developer diagnostics too (slow handlers, link details), with logger names")
+    p.add_argument("--gui", dest="page", action="store_true",
+                   help="also serve the teaching page (as `executive gui`) at http://--gui-host:--gui-port/")
+    p.add_argument("--gui-host", default="127.0.0.1", help="the page's address (default 127.0.0.1)")
+    p.add_argument("--gui-port", type=int, default=8080, help="the page's port (default 8080)")
+    p.add_argument("--no-camera", action="store_true", help="publish no camera frames (to measure their cost)")
     add_arguments(p, "daemon")
-    add_world_options(p)
+    add_world_options(p, window_flag="--window")
     p.set_defaults(func=run)
 
 
@@ -49,6 +54,8 @@ def run(args) -> int:
     signals = ShutdownSignals()
     if args.speed < 0:
         raise InputError("--speed must be >= 0 (0 = as fast as possible)")
+    if args.page and args.zenoh_config:
+        raise InputError("--gui with --zenoh-config: start the page yourself with `executive gui --zenoh-config FILE`")
     _logging(args)
     scenario = scenario_arg(args.scenario)
     try:
@@ -58,7 +65,8 @@ def run(args) -> int:
     library = open_library(args)
     try:
         daemon = Daemon(scenario, library, robot=args.robot, zenoh_config=config, speed=args.speed,
-                        seed=args.seed, goal=args.goal, noise=noise_from(args), gui=args.gui)
+                        seed=args.seed, goal=args.goal, noise=noise_from(args), gui=args.gui,
+                        camera=not args.no_camera)
     except (LinkError, ScenarioError) as exc:
         library.close()
         raise InputError(str(exc)) from exc
@@ -66,9 +74,18 @@ def run(args) -> int:
     if not args.quiet:
         print(f"executive: serving {scenario.name} as l3d/{args.robot} on {where}; library {library.path}",
               file=sys.stderr, flush=True)
+    page = None
+    if args.page:
+        from executive.commands import gui
+        page = gui.spawn(robot=args.robot, connect=(args.listen or ["tcp/127.0.0.1:7447"])[0], host=args.gui_host,
+                         port=args.gui_port, library=args.library, quiet=args.quiet)
+        if not args.quiet:
+            print(f"executive: the teaching page is at http://{args.gui_host}:{args.gui_port}/", file=sys.stderr, flush=True)
     try:
         daemon.serve(signals)
     finally:
+        if page is not None:
+            gui.stop(page)
         daemon.close()
     if not args.quiet:
         print("executive: stopped cleanly", file=sys.stderr, flush=True)

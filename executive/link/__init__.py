@@ -5,7 +5,7 @@ Knows nothing of the world, the tree or the diagrams; the daemon plugs a handler
 
 from executive.link.client import LinkClient, NoReply, Subscription
 from executive.link.config import DEFAULT_ENDPOINT, ConfigError, add_arguments, config_from_args, make_config
-from executive.link.keys import COMMANDS, DEFAULT_ROBOT, Keys, keys
+from executive.link.keys import COMMANDS, DEFAULT_ROBOT, QUERIES, Keys, keys
 from executive.link.messages import (
     MAX_PAYLOAD, CorrectionRequest, DemonstrationRequest, ExecuteRequest, Feedback, InstructionRequest,
     InterruptRequest, RequestError, StatePublication, Verdict, parse_request)
@@ -15,6 +15,6 @@ from executive.link.shutdown import ShutdownSignals
 __all__ = [
     "COMMANDS", "DEFAULT_ENDPOINT", "DEFAULT_ROBOT", "MAX_PAYLOAD", "ConfigError", "CorrectionRequest",
     "DemonstrationRequest", "ExecuteRequest", "Feedback", "InstructionRequest", "InterruptRequest", "Keys",
-    "LinkClient", "LinkError", "LinkServer", "NoReply", "RequestError", "ShutdownSignals", "StatePublication", "Subscription",
+    "LinkClient", "LinkError", "LinkServer", "NoReply", "QUERIES", "RequestError", "ShutdownSignals", "StatePublication", "Subscription",
     "Verdict", "add_arguments", "config_from_args", "keys", "make_config", "parse_request",
 ]

@@ -105,6 +105,7 @@ class LinkClient:
         self._closed = False
         self._feedback: Subscription | None = None
         self._states: Subscription | None = None
+        self._listeners: list[Any] = []
         try:
             self._liveliness = self._session.liveliness().declare_subscriber(
                 self.keys.alive, self._on_liveliness, history=True)
@@ -157,6 +158,13 @@ class LinkClient:
         else on the plain key `l3d/<robot>/<kind>`."""
         who = instructor if instructor is not None else self.instructor
         key = self.keys.command_for(kind, who) if who is not None else self.keys.command(kind)
+        return self._query(key, payload, timeout)
+
+    def ask(self, name: str, payload: Mapping[str, Any] | None = None, timeout: float = 5.0) -> Message:
+        """The daemon's answer to a data query (`vocabulary`, `choices`, `view`, `library`; docs/protocol.md)."""
+        return self._query(self.keys.query(name), payload or {}, timeout)
+
+    def _query(self, key: str, payload: Mapping[str, Any] | bytes | str, timeout: float) -> Message:
         if isinstance(payload, Mapping):
             body = json.dumps(dict(payload)).encode()
         elif isinstance(payload, str):
@@ -208,6 +216,25 @@ class LinkClient:
             self._states = Subscription(self._session, self.keys.state)
         return self._states
 
+    def listen(self, publication: str, callback: Callable[[Any, str, bytes | None], None], *,
+               raw: bool = False) -> None:
+        """Call `callback(message, encoding, attachment)` from Zenoh's thread for every sample of a
+        publication (`feedback`, `state` decoded from JSON; `camera` with raw=True as bytes, its attachment
+        the render time as a big-endian float64 of Unix seconds). Keep it tiny: enqueue, return.
+        Undeclared by `close()`."""
+        key = {"feedback": self.keys.feedback, "state": self.keys.state, "camera": self.keys.camera}.get(publication)
+        if key is None:
+            raise ValueError(f"unknown publication {publication!r}; valid: feedback, state, camera")
+
+        def on_sample(sample: zenoh.Sample) -> None:
+            try:
+                data = sample.payload.to_bytes()
+                att = sample.attachment.to_bytes() if sample.attachment is not None else None
+                callback(data if raw else json.loads(data), str(sample.encoding), att)
+            except Exception:
+                log.warning("listener on %s failed", key, exc_info=True)
+        self._listeners.append(self._session.declare_subscriber(key, on_sample))
+
     def wait_feedback(self, predicate: Predicate, timeout: float = 10.0) -> Message:
         return self.feedback().wait(predicate, timeout)
 
@@ -218,7 +245,7 @@ class LinkClient:
         if self._closed:
             return
         self._closed = True
-        for sub in (self._feedback, self._states, self._liveliness):
+        for sub in (self._feedback, self._states, self._liveliness, *self._listeners):
             if sub is not None:
                 try:
                     sub.close() if isinstance(sub, Subscription) else sub.undeclare()

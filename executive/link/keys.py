@@ -15,7 +15,9 @@ DEFAULT_ROBOT = "pr2"
 #: commands are queries; each kind has its own queryable and its own request model
 COMMANDS: tuple[str, ...] = ("instruction", "correction", "interrupt", "demonstration", "execute")
 #: what the daemon publishes
-PUBLICATIONS: tuple[str, ...] = ("feedback", "state")
+PUBLICATIONS: tuple[str, ...] = ("feedback", "state", "camera")
+#: questions the daemon answers with data rather than a verdict (the teaching page's helpers; docs/protocol.md)
+QUERIES: tuple[str, ...] = ("view", "vocabulary", "choices", "library")
 
 _FORBIDDEN = set("/*$#?")
 
@@ -94,6 +96,16 @@ class Keys:
     @property
     def state(self) -> str:
         return f"{self.prefix}/state"
+
+    @property
+    def camera(self) -> str:
+        return f"{self.prefix}/camera"
+
+    def query(self, name: str) -> str:
+        """The key of one of the daemon's data queries (QUERIES); unknown names name the valid ones."""
+        if name not in QUERIES:
+            raise ValueError(f"unknown query {name!r}; valid queries: {', '.join(QUERIES)}")
+        return f"{self.prefix}/{name}"
 
     @property
     def alive(self) -> str:

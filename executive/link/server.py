@@ -8,8 +8,10 @@ exactly one verdict — a caller must never wait for its timeout because the dae
 from __future__ import annotations
 
 import itertools
+import json
 import logging
 import re
+import struct
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -23,6 +25,8 @@ from executive.link.messages import Feedback, Request, RequestError, StatePublic
 log = logging.getLogger("executive.link")
 
 Handler = Callable[[str, Request], Verdict]
+#: a data query's answerer: the request's JSON (None when the query has no payload) → a JSON-able answer
+Answerer = Callable[[Any], Any]
 _JSON = zenoh.Encoding.APPLICATION_JSON
 #: seconds; a handler slower than this delays every other command and feedback (it holds the GIL)
 SLOW_HANDLER = 0.010
@@ -35,8 +39,11 @@ class LinkError(RuntimeError):
 class LinkServer:
     """Serves one robot's Zenoh interface until `close()`; the liveliness token means "ready"."""
 
-    def __init__(self, robot: str, config: zenoh.Config, handler: Handler) -> None:
+    def __init__(self, robot: str, config: zenoh.Config, handler: Handler, *,
+                 queries: Mapping[str, Answerer] | None = None) -> None:
         self.keys = Keys(robot)
+        for name in queries or {}:
+            self.keys.query(name)  # an unknown query name fails here, naming the valid ones
         self._handler = handler
         self._feedback_lock = threading.Lock()
         self._state_lock = threading.Lock()
@@ -58,10 +65,17 @@ class LinkServer:
             self._state = self._session.declare_publisher(
                 self.keys.state, encoding=_JSON, congestion_control=zenoh.CongestionControl.BLOCK,
                 reliability=zenoh.Reliability.RELIABLE)
+            self._camera = self._session.declare_publisher(
+                self.keys.camera, encoding=zenoh.Encoding.IMAGE_PNG,
+                congestion_control=zenoh.CongestionControl.DROP)  # a late frame is worth less than a fresh one
             # each command on its plain key and on every instructor's own key (PROTOCOL "Who may command")
             self._queryables = [
                 self._session.declare_queryable(key, self._callback(kind), complete=True)
                 for kind in COMMANDS for key in (self.keys.command(kind), self.keys.instructor_commands(kind))]
+            self._queryables += [
+                self._session.declare_queryable(self.keys.query(name), self._answer_callback(name, answer),
+                                                complete=True)
+                for name, answer in (queries or {}).items()]
             # last, so that a client that sees the token can already be answered
             self._token = self._session.liveliness().declare_token(self.keys.alive)
         except BaseException:
@@ -77,6 +91,27 @@ class LinkServer:
                     query.reply(_concrete(key), verdict.to_bytes(), encoding=_JSON)
             except Exception:  # an exception escaping here would be lost inside Zenoh's thread
                 log.exception("replying to a %s query failed", kind)
+        return on_query
+
+    def _answer_callback(self, name: str, answer: Answerer) -> Callable[[zenoh.Query], None]:
+        """Data queries answer with `{"ok": true, ...answer}` or `{"ok": false, "error": ...}`, exactly once."""
+        def on_query(query: zenoh.Query) -> None:
+            try:
+                with query:
+                    raw = query.payload.to_bytes() if query.payload is not None else b""
+                    try:
+                        request = json.loads(raw) if raw.strip() else None
+                    except (ValueError, UnicodeDecodeError) as exc:
+                        reply: Any = {"ok": False, "error": f"{name} query is not JSON ({exc}); send a JSON object"}
+                    else:
+                        try:
+                            reply = answer(request)
+                        except Exception as exc:
+                            log.exception("the %s query failed on %r", name, request)
+                            reply = {"ok": False, "error": f"internal error while answering {name}: {exc}"}
+                    query.reply(query.key_expr, json.dumps(reply).encode(), encoding=_JSON)
+            except Exception:
+                log.exception("replying to a %s query failed", name)
         return on_query
 
     def _verdict(self, kind: str, key: str, query: zenoh.Query) -> Verdict:
@@ -155,6 +190,14 @@ class LinkServer:
             self._state.put(pub.model_dump_json().encode())
         return pub
 
+    def publish_camera(self, image: bytes, encoding: str = "image/png", taken: float | None = None) -> None:
+        """One camera frame (PNG or JPEG bytes); dropped rather than queued when the network is slow.
+        The attachment is when it was taken (Unix seconds, big-endian float64), so viewers know its age."""
+        stamp = struct.pack(">d", time.time() if taken is None else taken)
+        with self._state_lock:
+            self._check_open()
+            self._camera.put(image, encoding=zenoh.Encoding(encoding), attachment=stamp)
+
     def _check_open(self) -> None:
         if self._closed:
             raise LinkError("the link server is closed")
@@ -169,7 +212,7 @@ class LinkServer:
             if self._closed:
                 return
             self._closed = True
-        for entity in (self._token, *self._queryables, self._feedback, self._state):
+        for entity in (self._token, *self._queryables, self._feedback, self._state, self._camera):
             try:
                 entity.undeclare()
             except Exception:

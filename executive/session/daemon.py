@@ -18,6 +18,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 
+from executive.hw.camera import HeadCamera
 from executive.hw.perception import perceive
 from executive.language import parse_option
 from executive.hw.world import World
@@ -37,6 +38,8 @@ TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 VERDICT_TIMEOUT = 20.0
 PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
 STATE_PERIOD = 0.1  # s between state publications while something moves
+CAMERA_PERIOD = 0.4  # s between camera frames while something moves (PROTOCOL: at least 2 per second)
+CAMERA_IDLE_PERIOD = 5.0  # s between frames while nothing moves (a page that just opened gets one soon)
 
 
 @dataclass
@@ -50,7 +53,7 @@ class _Slot:
 
 class Daemon:
     def __init__(self, scenario: Scenario, library: Library, *, robot: str, zenoh_config, speed: float = 3.0,
-                 seed: int = 0, goal: str | None = None, noise=None, gui: bool = False) -> None:
+                 seed: int = 0, goal: str | None = None, noise=None, gui: bool = False, camera: bool = True) -> None:
         self.scenario = scenario
         self.library = library
         self.robot_name = robot
@@ -78,7 +81,14 @@ class Daemon:
         self._state_due = False
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
-        self.link = LinkServer(robot, zenoh_config, self._handle)  # last: the token says "ready"
+        self.camera = HeadCamera()
+        self.camera_enabled = camera
+        self._frame_due = True
+        self._last_frame = 0.0
+        #: (seconds to render + encode) per published frame, for bench/gui.py via the view query
+        self.frame_times: list[float] = []
+        self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
+                               queries={name: self._asker(name) for name in ("view", "vocabulary", "choices", "library")})
         self.publish_state()
 
     # -- the Zenoh side (callback threads) ---------------------------------------------------------
@@ -88,6 +98,16 @@ class Daemon:
         if not slot.done.wait(VERDICT_TIMEOUT):
             return Verdict.reject(f"the daemon did not answer the {kind} within {VERDICT_TIMEOUT:.0f} s")
         return slot.verdict  # type: ignore[return-value]
+
+    def _asker(self, name: str):
+        """A data query answered on the main thread (it reads the live world or the library)."""
+        def answer(request):
+            slot = _Slot(f"ask_{name}", request)
+            self.commands.put(slot)
+            if not slot.done.wait(VERDICT_TIMEOUT):
+                return {"ok": False, "error": f"the daemon did not answer the {name} query within {VERDICT_TIMEOUT:.0f} s"}
+            return slot.verdict
+        return answer
 
     # -- helpers ----------------------------------------------------------------------------------
     def _new_world(self, initial: dict | None) -> World:
@@ -126,6 +146,19 @@ class Daemon:
     def publish_state(self) -> None:
         self.link.publish_state(perceive(self.world).to_dict(), self.mode, self.running_text())
         self._last_state = time.perf_counter()
+        self._frame_due = True
+
+    def publish_frame(self) -> None:
+        """Render the head camera and publish it (l3d/<robot>/camera, PNG); the cost is kept in frame_times."""
+        started = time.perf_counter()
+        taken = time.time()
+        png = self.camera.png(self.world)
+        took = time.perf_counter() - started
+        self.frame_times.append(took)
+        del self.frame_times[:-200]
+        self.link.publish_camera(png, "image/png", taken)
+        self._last_frame = time.perf_counter()
+        self._frame_due = False
 
     def feedback(self, kind: str, ref: str | None, text: str, data: dict | None = None) -> None:
         self.link.publish_feedback(kind, ref, text, data or {})
@@ -134,6 +167,14 @@ class Daemon:
     def process(self, slot: _Slot) -> None:
         if TRACE:
             t0 = time.perf_counter()
+        if slot.kind.startswith("ask_"):
+            try:
+                slot.verdict = getattr(self, f"_{slot.kind}")(slot.request if isinstance(slot.request, dict) else {})
+            except Exception as exc:
+                log.exception("answering %s failed", slot.kind)
+                slot.verdict = {"ok": False, "error": f"internal error while answering {slot.kind[4:]}: {exc}"}
+            slot.done.set()
+            return
         try:
             verdict = getattr(self, f"_on_{slot.kind}")(slot.request)
         except Exception as exc:  # keep serving whatever one command did
@@ -351,6 +392,60 @@ class Daemon:
             self.feedback("ack", ref, "stopped", {"action": "stop"})
         return Verdict.accept(ref)
 
+    # -- the page's data queries (session/page.py; docs/protocol.md "Queries") -----------------------
+    def _ask_vocabulary(self, req: dict) -> dict:
+        from executive.session.page import vocabulary
+        listing = self._ask_library({})
+        return vocabulary(self.scenario, tasks=listing.get("tasks", []),
+                          subtasks=[s["name"] for s in listing.get("subtasks", [])])
+
+    def _ask_choices(self, req: dict) -> dict:
+        from executive.session.page import ChoiceError, choices
+        verb, words = req.get("verb"), req.get("words", [])
+        if verb is not None and not isinstance(verb, str) or not isinstance(words, list) \
+                or not all(isinstance(w, str) for w in words):
+            return {"ok": False, "error": 'choices query: send {"verb": "put", "words": ["blue disk"]}'
+                                          ' (verb a string or null, words a list of strings)'}
+        try:
+            return choices(self.world, self.scenario, verb, words)
+        except ChoiceError as exc:
+            return {"ok": False, "error": str(exc)}
+
+    def _ask_view(self, req: dict) -> dict:
+        direction = req.get("look")
+        if direction is not None:
+            try:
+                self.camera.look(direction)
+            except ValueError as exc:
+                return {"ok": False, "error": str(exc)}
+        self._frame_due = True
+        times = sorted(self.frame_times)
+        stats = {"frames": len(times), "median_ms": round(times[len(times) // 2] * 1e3, 2) if times else None,
+                 "max_ms": round(times[-1] * 1e3, 2) if times else None}
+        return {"ok": True, "pan": round(self.camera.pan, 3), "render": stats}
+
+    def _ask_library(self, req: dict) -> dict:
+        from executive.session.page import library_listing, rename_subtask
+        action = req.get("action", "list")
+        if action == "list":
+            return library_listing(self.library)
+        if action == "rename":
+            old, new = req.get("old"), req.get("new")
+            if not isinstance(old, str) or not isinstance(new, str) or not old.strip() or not new.strip():
+                return {"ok": False, "error": 'library rename: send {"action": "rename", "old": NAME, "new": NAME}'}
+            if self.run is not None and not self.run.finished:
+                return {"ok": False, "error": "an autonomous run is in progress; rename after it has ended"}
+            try:
+                touched = rename_subtask(self.library, old.strip(), new.strip())
+            except (ValueError, KeyError) as exc:
+                return {"ok": False, "error": str(exc).strip("'\"")}
+            if self.teach is not None:  # the demonstration in progress offers the new name from now on
+                self.teach.matcher, self.teach.library_policy = subtask_library(self.library)
+            self.feedback("success", None, f"renamed {old} to {new}", {"renamed": {"old": old, "new": new},
+                                                                      "tasks": touched})
+            return {"ok": True, "renamed": {"old": old, "new": new}, "tasks": touched}
+        return {"ok": False, "error": f"library query action {action!r} is unknown; valid: list, rename"}
+
     def _run_ended(self) -> None:
         assert self.run is not None
         out = self.run.to_json()
@@ -429,6 +524,10 @@ class Daemon:
                     moved and time.perf_counter() - self._last_state >= STATE_PERIOD:
                 self._last_running = self.running_text()
                 self.publish_state()
+            if self.camera_enabled:
+                since = time.perf_counter() - self._last_frame
+                if self._frame_due and (not moved or since >= CAMERA_PERIOD) or since >= CAMERA_IDLE_PERIOD:
+                    self.publish_frame()
 
     def stop(self, *_args) -> None:
         self._stop.set()

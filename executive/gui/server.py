@@ -1,0 +1,239 @@
+"""The teaching page's server: HTTP for the page's files, one WebSocket per open page, and one Zenoh
+client (`LinkClient`) of the daemon shared by every page.
+
+Why a server between the browser and Zenoh: browsers speak neither Zenoh nor its transports, and one
+Zenoh session for any number of pages keeps the robot's network small. The server adds nothing to
+the protocol: every button the page has becomes exactly one public query (`instruction`, `correction`,
+`interrupt`, `demonstration`, `execute`, or the data queries `vocabulary`, `choices`, `view`,
+`library`), and every feedback, state and camera publication is passed on to every page, in order.
+
+WebSocket messages (JSON text unless said otherwise):
+  server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "history": [feedback...]}`,
+                 `{"type": "feedback", "msg"}`, `{"type": "state", "msg"}`, `{"type": "alive", "alive"}`,
+                 `{"type": "reply", "rid", "reply"}` (a verdict or a query's answer),
+                 binary: a camera frame = 8 bytes (big-endian float64, when it was taken, Unix s) + PNG.
+  page → server: `{"op": "send", "kind": COMMAND, "body": {...}, "rid": N}`,
+                 `{"op": "ask", "name": QUERY, "body": {...}, "rid": N}`.
+Zenoh's callbacks only hand messages to the event loop (`call_soon_threadsafe`); each page has its own
+outgoing queue, and a page that is slow to read gets the newest camera frame, never a backlog of them.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import struct
+from collections import deque
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import FileResponse, JSONResponse, Response
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from executive.link import COMMANDS, QUERIES, LinkClient, NoReply
+
+log = logging.getLogger("executive.gui")
+
+HISTORY = 400  # feedback messages a page that opens late still sees (the shared log)
+STATIC = Path(str(resources.files("executive.gui") / "static"))
+
+
+class _Page:
+    """One open page: its socket, its ordered outgoing queue, and the newest camera frame not yet sent."""
+
+    def __init__(self, ws: WebSocket) -> None:
+        self.ws = ws
+        self.out: asyncio.Queue[str] = asyncio.Queue()
+        self.frame: bytes | None = None
+        self.wake = asyncio.Event()
+
+    async def pump(self) -> None:
+        while True:
+            await self.wake.wait()
+            self.wake.clear()
+            while not self.out.empty():
+                await self.ws.send_text(self.out.get_nowait())
+            if self.frame is not None:
+                frame, self.frame = self.frame, None
+                await self.ws.send_bytes(frame)
+
+    def text(self, msg: dict) -> None:
+        self.out.put_nowait(json.dumps(msg))
+        self.wake.set()
+
+    def image(self, frame: bytes) -> None:
+        self.frame = frame
+        self.wake.set()
+
+
+class Bridge:
+    """The one Zenoh client, and the fan-out of its publications to every open page."""
+
+    def __init__(self, robot: str, config) -> None:
+        self.robot = robot
+        self.config = config
+        self.client: LinkClient | None = None
+        self.loop: asyncio.AbstractEventLoop | None = None
+        self.pages: set[_Page] = set()
+        self.history: deque[dict] = deque(maxlen=HISTORY)
+        self.state: dict | None = None
+        self.frame: bytes | None = None
+        self.alive = False
+        self.vocabulary: dict | None = None
+        self._watch: asyncio.Task | None = None
+
+    # -- life -----------------------------------------------------------------------------------------
+    async def start(self) -> None:
+        self.loop = asyncio.get_running_loop()
+        self.client = await asyncio.to_thread(LinkClient, self.robot, self.config, subscribe=False)
+        self.client.listen("feedback", lambda m, *_: self.loop.call_soon_threadsafe(self._on_feedback, m))
+        self.client.listen("state", lambda m, *_: self.loop.call_soon_threadsafe(self._on_state, m))
+        self.client.listen("camera", lambda data, _enc, att: self.loop.call_soon_threadsafe(
+            self._on_frame, (att if att and len(att) == 8 else struct.pack(">d", 0.0)) + data), raw=True)
+        self._watch = asyncio.create_task(self._watch_daemon())
+
+    async def stop(self) -> None:
+        if self._watch is not None:
+            self._watch.cancel()
+        if self.client is not None:
+            await asyncio.to_thread(self.client.close)
+
+    async def _watch_daemon(self) -> None:
+        """Follow the daemon's liveliness; when it (re)appears, fetch the vocabulary and a fresh frame."""
+        while True:
+            alive = self.client.daemon_alive
+            if alive != self.alive:
+                self.alive = alive
+                if alive:
+                    await self._refresh()
+                self._all({"type": "alive", "alive": alive, "vocabulary": self.vocabulary})
+            await asyncio.sleep(0.2)
+
+    async def _refresh(self) -> None:
+        try:
+            vocab = await self.ask("vocabulary", {})
+            if vocab.get("ok"):
+                self.vocabulary = vocab
+            await self.ask("view", {})  # the daemon publishes a frame at once
+        except NoReply:
+            log.warning("the daemon did not answer the vocabulary query")
+
+    # -- Zenoh → pages (event loop thread) ------------------------------------------------------------
+    def _on_feedback(self, msg: dict) -> None:
+        self.history.append(msg)
+        self._all({"type": "feedback", "msg": msg})
+        if msg.get("kind") == "success" and isinstance(msg.get("data"), dict) and (
+                "renamed" in msg["data"] or msg["data"].get("record") and "goal_reached" in msg["data"]):
+            asyncio.ensure_future(self._refresh_vocabulary())  # tasks and subtasks the builder offers changed
+        if msg.get("kind") == "learned":
+            asyncio.ensure_future(self._refresh_vocabulary())
+
+    async def _refresh_vocabulary(self) -> None:
+        try:
+            vocab = await self.ask("vocabulary", {})
+        except NoReply:
+            return
+        if vocab.get("ok"):
+            self.vocabulary = vocab
+            self._all({"type": "vocabulary", "vocabulary": vocab})
+
+    def _on_state(self, msg: dict) -> None:
+        self.state = msg
+        self._all({"type": "state", "msg": msg})
+
+    def _on_frame(self, frame: bytes) -> None:
+        self.frame = frame
+        for page in self.pages:
+            page.image(frame)
+
+    def _all(self, msg: dict) -> None:
+        for page in self.pages:
+            page.text(msg)
+
+    # -- pages → Zenoh ----------------------------------------------------------------------------------
+    async def send(self, kind: str, body: dict) -> dict:
+        if kind not in COMMANDS:
+            return {"ok": False, "id": None, "error": f"unknown command {kind!r}; valid: {', '.join(COMMANDS)}"}
+        return await asyncio.to_thread(self.client.send, kind, body, 10.0)
+
+    async def ask(self, name: str, body: dict) -> dict:
+        if name not in QUERIES:
+            return {"ok": False, "error": f"unknown query {name!r}; valid: {', '.join(QUERIES)}"}
+        return await asyncio.to_thread(self.client.ask, name, body, 10.0)
+
+    async def serve_page(self, ws: WebSocket) -> None:
+        await ws.accept()
+        page = _Page(ws)
+        self.pages.add(page)
+        page.text({"type": "hello", "robot": self.robot, "alive": self.alive, "vocabulary": self.vocabulary,
+                   "state": self.state, "history": list(self.history)})
+        if self.frame is not None:
+            page.image(self.frame)
+        pump = asyncio.create_task(page.pump())
+        try:
+            while True:
+                raw = await ws.receive_text()
+                asyncio.create_task(self._request(page, raw))
+        except WebSocketDisconnect:
+            pass
+        finally:
+            self.pages.discard(page)
+            pump.cancel()
+
+    async def _request(self, page: _Page, raw: str) -> None:
+        rid: Any = None
+        try:
+            msg = json.loads(raw)
+            rid = msg.get("rid")
+            body = msg.get("body") or {}
+            if msg.get("op") == "send":
+                reply = await self.send(msg.get("kind", ""), body)
+            elif msg.get("op") == "ask":
+                reply = await self.ask(msg.get("name", ""), body)
+            else:
+                reply = {"ok": False, "error": f"unknown op {msg.get('op')!r}; valid: send, ask"}
+        except NoReply as exc:
+            reply = {"ok": False, "id": None, "error": f"the robot did not answer: {exc}"}
+        except Exception as exc:  # a malformed message from one page must not end the others' service
+            reply = {"ok": False, "id": None, "error": f"bad request from the page: {exc}"}
+        page.text({"type": "reply", "rid": rid, "reply": reply})
+
+
+def create_app(robot: str, config) -> Starlette:
+    bridge = Bridge(robot, config)
+
+    async def index(_request: Request) -> Response:
+        return FileResponse(STATIC / "index.html", media_type="text/html")
+
+    async def health(_request: Request) -> Response:
+        return JSONResponse({"robot": robot, "alive": bridge.alive, "pages": len(bridge.pages),
+                             "frame": bridge.frame is not None})
+
+    async def lifespan(_app):
+        await bridge.start()
+        try:
+            yield
+        finally:
+            await bridge.stop()
+
+    app = Starlette(routes=[Route("/", index), Route("/health", health),
+                            WebSocketRoute("/ws", bridge.serve_page),
+                            Mount("/static", StaticFiles(directory=STATIC), name="static")],
+                    lifespan=lifespan)
+    app.state.bridge = bridge
+    return app
+
+
+def serve(robot: str, config, host: str = "127.0.0.1", port: int = 8080, *, quiet: bool = False) -> None:
+    """Serve the page until SIGINT/SIGTERM (uvicorn's own handling)."""
+    import uvicorn
+
+    app = create_app(robot, config)
+    uvicorn.Server(uvicorn.Config(app, host=host, port=port, log_level="warning" if quiet else "info",
+                                  access_log=False, ws_per_message_deflate=False)).run()
