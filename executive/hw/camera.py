@@ -23,7 +23,8 @@ import pybullet as p
 #: one "look left/right" click turns the head this far (rad); the pan stays within ±MAX_PAN of the framing
 PAN_STEP = 0.6
 MAX_PAN = 1.8
-MIN_FOV, MAX_FOV = 45.0, 80.0  # vertical field of view (degrees) the framing may choose from
+MIN_FOV, MAX_FOV = 40.0, 75.0  # vertical field of view (degrees) the framing may choose from
+BACK, UP = 0.0, 0.2  # m: where the view is taken from, behind and above the head camera
 
 
 def encode_png(rgb: np.ndarray, level: int = 1) -> bytes:
@@ -39,9 +40,10 @@ def encode_png(rgb: np.ndarray, level: int = 1) -> bytes:
             + chunk(b"IDAT", zlib.compress(rows.tobytes(), level)) + chunk(b"IEND", b""))
 
 
-def workspace_points(world) -> list[np.ndarray]:
-    """Where the features of the world in front of the robot are (objects and fixtures that stand on
-    something, i.e. not the tables and floors themselves), within 2.5 m and ahead of the base."""
+def workspace_points(world) -> list[tuple[np.ndarray, bool]]:
+    """Where the features of the world in front of the robot are (objects, and fixtures that stand on
+    something, i.e. not the tables and floors themselves), within 2.5 m and ahead of the base;
+    each with whether it is a fixture."""
     x, y, yaw = world.robot.base()
     heading = np.array([math.cos(yaw), math.sin(yaw)])
     points = []
@@ -53,7 +55,7 @@ def workspace_points(world) -> list[np.ndarray]:
         d = pos[:2] - np.array([x, y])
         ahead = float(d @ heading)
         if 0.2 < ahead and float(np.linalg.norm(d)) < 2.5:
-            points.append(pos)
+            points.append((pos, name in world.fixtures))
     return points
 
 
@@ -82,50 +84,50 @@ class HeadCamera:
         return self.pan
 
     def render(self, world) -> np.ndarray:
-        """RGB (height, width, 3) of the framed, panned head view; the head is put back afterwards."""
+        """RGB (height, width, 3): the view from the head, pulled back behind and above it so that the
+        robot's own arms and what they hold stay in view, aimed at the workspace and panned by `pan`.
+        Nothing of the world is changed (the head's joints are only read)."""
         robot, client = world.robot, world.client
-        pan_j, tilt_j = robot.joint_index["head_pan_joint"], robot.joint_index["head_tilt_joint"]
-        saved = [s[0] for s in p.getJointStates(robot.body, [pan_j, tilt_j], physicsClientId=client)]
-        try:
-            points = workspace_points(world)
-            x, y, yaw = robot.base()
-            if points:  # straight ahead (a level, symmetric view), as far and as high as the features are
-                centre = np.mean(points, axis=0)
-                ahead = max(0.4, float((centre[:2] - np.array([x, y])) @ np.array([math.cos(yaw), math.sin(yaw)])))
-                target = np.array([x + ahead * math.cos(yaw), y + ahead * math.sin(yaw), centre[2]])
-            else:
-                target = np.array([x + 0.9 * math.cos(yaw), y + 0.9 * math.sin(yaw), 0.75])
-            robot.look_at(target)  # sets pan/tilt (and motor targets, which the finally block restores)
-            pan = p.getJointState(robot.body, pan_j, physicsClientId=client)[0]
-            p.resetJointState(robot.body, pan_j, pan + self.pan, 0.0, physicsClientId=client)
-            fov = self._fov(robot, points) if self.pan == 0.0 else 60.0
-            view, proj = robot.camera_matrices(self.width, self.height, fov)
-            _, _, rgba, _, _ = p.getCameraImage(self.width, self.height, view, proj, renderer=p.ER_TINY_RENDERER,
-                                                physicsClientId=client)
-        finally:
-            for j, v in zip((pan_j, tilt_j), saved):
-                p.resetJointState(robot.body, j, v, 0.0, physicsClientId=client)
-            p.setJointMotorControlArray(robot.body, [pan_j, tilt_j], p.POSITION_CONTROL, targetPositions=saved,
-                                        physicsClientId=client)
+        head, _quat = robot.camera_pose()
+        x, y, yaw = robot.base()
+        points = workspace_points(world)
+        places = [pt for pt, fixture in points if fixture] or [pt for pt, _ in points]
+        points = [pt for pt, _ in points]
+        if places:  # the places things go (pegs, bins, placemats) centre the view; every feature must fit
+            target = np.mean(places, axis=0)
+        else:
+            target = np.array([x + 0.9 * math.cos(yaw), y + 0.9 * math.sin(yaw), 0.75])
+        d = target[:2] - head[:2]
+        aim = math.atan2(d[1], d[0]) + self.pan
+        dist = max(0.5, float(np.hypot(*d)))
+        target = np.array([head[0] + dist * math.cos(aim), head[1] + dist * math.sin(aim), target[2]])
+        eye = np.array([head[0] - BACK * math.cos(aim), head[1] - BACK * math.sin(aim), head[2] + UP])
+        fov = self._fov(eye, target, points) if self.pan == 0.0 else 60.0
+        view = p.computeViewMatrix(eye.tolist(), target.tolist(), [0, 0, 1], physicsClientId=client)
+        proj = p.computeProjectionMatrixFOV(fov, self.width / self.height, 0.05, 8.0, physicsClientId=client)
+        _, _, rgba, _, _ = p.getCameraImage(self.width, self.height, view, proj, renderer=p.ER_TINY_RENDERER,
+                                            physicsClientId=client)
         return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3].copy()
 
     def png(self, world) -> bytes:
         return encode_png(self.render(world))
 
-    def _fov(self, robot, points: list[np.ndarray]) -> float:
+    def _fov(self, eye: np.ndarray, target: np.ndarray, points: list[np.ndarray]) -> float:
         """The narrowest vertical field of view (within MIN..MAX_FOV) that shows every point with a margin."""
         if not points:
             return 60.0
-        pos, quat = robot.camera_pose()
-        rot = np.array(p.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
+        fwd = target - eye
+        fwd /= np.linalg.norm(fwd)
+        left = np.cross([0.0, 0.0, 1.0], fwd)
+        left /= np.linalg.norm(left)
+        up = np.cross(fwd, left)
         aspect = self.width / self.height
         need = 0.0
         for pt in points:
-            local = rot.T @ (np.asarray(pt, float) - pos)  # x forward, y left, z up
-            if local[0] <= 0.05:
+            rel = np.asarray(pt, float) - eye
+            depth = float(rel @ fwd)
+            if depth <= 0.05:
                 continue
-            horiz = abs(local[1]) / local[0] / aspect  # tan of the vertical half-angle that fits it horizontally
-            vert = abs(local[2]) / local[0]
-            need = max(need, horiz, vert)
-        fov = 2.0 * math.degrees(math.atan(need * 1.25 + 0.08))  # 25% margin plus a little for object size
+            need = max(need, abs(float(rel @ left)) / depth / aspect, abs(float(rel @ up)) / depth)
+        fov = 2.0 * math.degrees(math.atan(need * 1.2 + 0.1))  # 20% margin plus a little for object size
         return float(min(MAX_FOV, max(MIN_FOV, fov)))

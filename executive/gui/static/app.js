@@ -1,0 +1,558 @@
+// The teaching page. Talks only to its server (WebSocket /ws), which passes every request on as one
+// public Zenoh query and every publication back. No framework, no build step.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const LS = { mute: "executive.mute", tutorial: "executive.tutorial.done", instructor: "executive.instructor" };
+
+const page = {
+  ws: null, rid: 0, pending: new Map(), vocab: null, state: null, mode: "idle",
+  builder: { verb: null, words: [], answer: null }, refs: new Map(), help: null,
+  lastRefusal: null, progressRows: new Map(),
+  // measurements bench/gui.py reads (click → ack shown; camera frame age when shown)
+  sentAt: new Map(), ackShownAt: new Map(), ackTimes: [], frames: [],
+};
+window.executivePage = page;
+
+// ---------------------------------------------------------------- connection
+function connect() {
+  const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`);
+  ws.binaryType = "arraybuffer";
+  page.ws = ws;
+  ws.onopen = () => setConn("connected to the page server", "");
+  ws.onclose = () => {
+    setConn("disconnected — reconnecting…", "down");
+    for (const [, resolve] of page.pending) resolve({ ok: false, error: "the page lost its server connection" });
+    page.pending.clear();
+    setTimeout(connect, 1000);
+  };
+  ws.onmessage = (ev) => {
+    if (typeof ev.data !== "string") return showFrame(ev.data);
+    const msg = JSON.parse(ev.data);
+    switch (msg.type) {
+      case "hello": return onHello(msg);
+      case "feedback": return onFeedback(msg.msg, true);
+      case "state": return onState(msg.msg);
+      case "alive": if (msg.vocabulary) setVocabulary(msg.vocabulary); return setAlive(msg.alive);
+      case "vocabulary": return setVocabulary(msg.vocabulary);
+      case "reply": {
+        const resolve = page.pending.get(msg.rid);
+        page.pending.delete(msg.rid);
+        if (resolve) resolve(msg.reply);
+      }
+    }
+  };
+}
+
+function request(op, field, name, body) {
+  return new Promise((resolve) => {
+    if (!page.ws || page.ws.readyState !== WebSocket.OPEN) {
+      resolve({ ok: false, error: "the page is not connected to its server" });
+      return;
+    }
+    const rid = ++page.rid;
+    page.pending.set(rid, resolve);
+    page.ws.send(JSON.stringify({ op, [field]: name, body, rid }));
+  });
+}
+const ask = (name, body = {}) => request("ask", "name", name, body);
+
+/** Send one command; a refusal is logged with the daemon's reason. Resolves to the verdict. */
+async function command(kind, body, what) {
+  const t0 = performance.now();
+  const verdict = await request("send", "kind", kind, body);
+  if (verdict.ok && verdict.id) {
+    const shown = page.ackShownAt.get(verdict.id);
+    if (shown !== undefined) page.ackTimes.push(shown - t0); else page.sentAt.set(verdict.id, t0);
+  } else if (!verdict.ok) {
+    page.lastRefusal = { text: body.text || what, at: Date.now() };
+    addEntry("error", "refused", `${what}: ${verdict.error}`);
+    cue("error");
+  }
+  return verdict;
+}
+
+function setConn(text, cls) { const c = $("conn"); c.textContent = text; c.className = `conn ${cls}`; }
+function setAlive(alive) {
+  setConn(alive ? `robot ${page.robot || ""} connected` : `robot ${page.robot || ""} not reachable`, alive ? "up" : "down");
+}
+
+function onHello(msg) {
+  page.robot = msg.robot;
+  setAlive(msg.alive);
+  $("log").textContent = "";
+  page.progressRows.clear();
+  for (const fb of msg.history || []) onFeedback(fb, false);
+  if (msg.vocabulary) setVocabulary(msg.vocabulary);
+  if (msg.state) onState(msg.state);
+}
+
+// ---------------------------------------------------------------- vocabulary, builder
+function setVocabulary(v) {
+  page.vocab = v;
+  $("title").textContent = `Teach the robot: ${v.scenario}`;
+  const verbs = $("verbs");
+  verbs.textContent = "";
+  for (const verb of v.verbs) {
+    const b = button(verb, () => chooseVerb(verb));
+    b.dataset.verb = verb;
+    verbs.append(b);
+  }
+  const task = $("task"), keep = task.value;
+  task.textContent = "";
+  for (const name of [v.scenario, ...v.tasks.filter((t) => t !== v.scenario)]) {
+    const o = document.createElement("option"); o.value = name; o.textContent = name; task.append(o);
+  }
+  if ([...task.options].some((o) => o.value === keep)) task.value = keep;
+  refreshLibrary();
+  renderBuilder();
+}
+
+function chooseVerb(verb) {
+  page.builder = { verb, words: [], answer: null };
+  $("instruction").value = "";
+  updateChoices();
+}
+
+async function updateChoices() {
+  const b = page.builder;
+  if (!b.verb) { b.answer = null; return renderBuilder(); }
+  const answer = await ask("choices", { verb: b.verb, words: b.words });
+  if (page.builder !== b) return; // superseded by a newer click
+  if (!answer.ok) { b.answer = null; $("choice-note").textContent = answer.error; return renderBuilder(); }
+  b.answer = answer;
+  renderBuilder();
+}
+
+function builtText() {
+  const a = page.builder.answer;
+  return a ? a.text : "";
+}
+
+function renderBuilder() {
+  const b = page.builder, a = b.answer;
+  for (const el of $("verbs").children) el.classList.toggle("chosen", el.dataset.verb === b.verb);
+  const choices = $("choices");
+  choices.textContent = "";
+  const note = $("choice-note");
+  if (!b.verb) {
+    $("built").textContent = "";
+    note.textContent = "Choose a verb to build an instruction, or type one below.";
+    return;
+  }
+  if (!a) { $("built").textContent = b.verb; return; }
+  $("built").textContent = a.text + (a.slot && !a.complete ? ` ${a.before ? a.before + " " : ""}…` : "");
+  for (const word of a.choices) choices.append(button(word, () => { b.words.push(word); updateChoices(); }));
+  if (a.complete) {
+    note.textContent = a.slot ? `Ready: press Send, or choose ${a.before ? "'" + a.before + " …'" : "more"} (optional).`
+      : "Ready: press Send.";
+  } else if (!a.choices.length) {
+    const why = Object.values(a.refused)[0];
+    note.textContent = `Nothing can follow '${a.text}' now${why ? ": " + why : "."}`;
+  } else {
+    note.textContent = `Choose the ${({ object: "object", ref: "place or reference", relation: "preposition",
+      amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
+  }
+}
+
+async function sendInstruction() {
+  const typed = $("instruction").value.trim();
+  const a = page.builder.answer;
+  const text = typed || (a && a.complete ? a.text : "");
+  if (!text) {
+    addEntry("error", "error", page.builder.verb ? `'${builtText() || page.builder.verb}' is not complete yet: ${$("choice-note").textContent}`
+      : "nothing to send: choose a verb and its words, or type an instruction");
+    cue("error");
+    return;
+  }
+  const who = instructor();
+  const kind = page.mode === "autonomous" ? "correction" : "instruction";
+  page.builder = { verb: null, words: [], answer: null };
+  $("instruction").value = "";
+  renderBuilder();
+  await command(kind, { text, instructor: who }, text);
+}
+
+function instructor() {
+  const name = $("instructor").value.trim();
+  return name || "guest";
+}
+
+// completion for the typed box: the verb, then what the daemon says can follow now
+let completeTimer = null;
+function onTyping() {
+  clearTimeout(completeTimer);
+  completeTimer = setTimeout(complete, 120);
+}
+
+function splitTyped(text, v) {
+  const t = text.toLowerCase().replace(/\s+/g, " ").replace(/^ /, "");
+  const verb = [...v.verbs].sort((x, y) => y.length - x.length).find((vb) => t === vb || t.startsWith(vb + " "));
+  if (!verb) return { verb: null, words: [], rest: t, prefix: "" };
+  let rest = t.slice(verb.length).replace(/^ /, "");
+  const words = [], names = [...v.objects, ...v.fixtures, ...v.relations, ...v.amounts, ...v.durations,
+    ...v.grippers].sort((x, y) => y.length - x.length);
+  const shape = v.shapes[verb] || [];
+  let prefix = verb;
+  for (const slot of shape) {
+    let r = rest;
+    if (slot.before) {
+      if (!r.startsWith(slot.before + " ")) break;
+      r = r.slice(slot.before.length + 1);
+    }
+    const hit = names.find((n) => r.startsWith(n.toLowerCase() + " "));
+    if (!hit) break;
+    words.push(hit);
+    prefix += (slot.before ? " " + slot.before : "") + " " + hit;
+    rest = r.slice(hit.length + 1);
+  }
+  return { verb, words, rest, prefix };
+}
+
+async function complete() {
+  const v = page.vocab, list = $("completions");
+  if (!v) return;
+  const text = $("instruction").value;
+  const parts = splitTyped(text, v);
+  list.textContent = "";
+  let options = [];
+  if (!parts.verb) {
+    options = v.verbs.filter((vb) => vb.startsWith(parts.rest)).map((vb) => vb);
+    options.push(...(v.subtasks || []).filter((s) => s.startsWith(parts.rest)).map((s) => s + "("));
+  } else {
+    const a = await ask("choices", { verb: parts.verb, words: parts.words });
+    if (a.ok && a.slot) {
+      const before = a.before ? a.before + " " : "";
+      options = a.choices.filter((c) => (before + c).toLowerCase().startsWith(parts.rest) || c.toLowerCase().startsWith(parts.rest))
+        .map((c) => `${parts.prefix} ${before}${c}`);
+    }
+  }
+  for (const o of options.slice(0, 40)) { const el = document.createElement("option"); el.value = o; list.append(el); }
+}
+
+// ---------------------------------------------------------------- feedback and the log
+const CUE_LABEL = { ack: "ack", progress: "running", success: "success", error: "error", help: "help",
+  done: "done", suggestions: "skills", learned: "learned" };
+
+function onFeedback(msg, live) {
+  const data = msg.data || {};
+  const instr = data.instruction || data.correction || data.call || page.refs.get(msg.ref);
+  if (msg.kind === "ack" && instr && msg.ref) page.refs.set(msg.ref, instr);
+  if (msg.kind === "error" && msg.ref === null && page.lastRefusal && Date.now() - page.lastRefusal.at < 3000
+      && data.instruction === page.lastRefusal.text) { page.lastRefusal = null; return; } // already logged here
+  let text = msg.text || "";
+  if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
+  if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
+    text += " — the world was reset to the task's starting arrangement";
+  }
+  if (msg.kind === "help") text += data.options && data.options.length ? ` — options: ${data.options.join(" | ")}` : "";
+  if (msg.kind === "progress" && page.progressRows.has(msg.ref)) {
+    page.progressRows.get(msg.ref).querySelector(".text").textContent = text;
+  } else {
+    const row = addEntry(msg.kind, CUE_LABEL[msg.kind] || msg.kind, text);
+    if (msg.kind === "progress") page.progressRows.set(msg.ref, row);
+  }
+  if (["success", "error", "done"].includes(msg.kind)) page.progressRows.delete(msg.ref);
+  if (msg.kind === "ack" && msg.ref) {
+    const t0 = page.sentAt.get(msg.ref), now = performance.now();
+    if (t0 !== undefined) { page.ackTimes.push(now - t0); page.sentAt.delete(msg.ref); } else page.ackShownAt.set(msg.ref, now);
+  }
+  if (!live) return;
+  if (msg.kind !== "progress") cue(msg.kind);
+  if (msg.kind === "help") showHelp(msg);
+  if (msg.kind === "suggestions") showSuggestions(data.suggestions || []);
+  if (msg.kind === "ack" && (data.correction || data.action === "stop")) hideHelp();
+  if (msg.kind === "done") hideHelp();
+  if (msg.kind === "ack" && data.instruction) hideSuggestions();
+  if (msg.kind === "success" && data.record) {
+    if (/started$/.test(msg.text)) setDemoStatus(`Demonstration of ${data.task} in progress (world reset).`, true);
+    else { setDemoStatus(msg.text, false); hideSuggestions(); refreshLibrary(); }
+  }
+  if (msg.kind === "learned" || (msg.kind === "success" && data.renamed)) refreshLibrary();
+}
+
+function addEntry(kind, label, text) {
+  const log = $("log");
+  const li = document.createElement("li");
+  li.className = kind;
+  const c = document.createElement("span"); c.className = "cue"; c.textContent = label;
+  const t = document.createElement("span"); t.className = "text"; t.textContent = text;
+  li.append(c, " ", t);
+  const atBottom = log.scrollHeight - log.scrollTop - log.clientHeight < 40;
+  log.append(li);
+  while (log.children.length > 500) log.firstChild.remove();
+  if (atBottom) log.scrollTop = log.scrollHeight;
+  return li;
+}
+
+function setDemoStatus(text, on) { const s = $("demo-status"); s.textContent = text; s.className = `status${on ? " on" : ""}`; }
+
+// ---------------------------------------------------------------- help, suggestions
+function showHelp(msg) {
+  const data = msg.data || {};
+  page.help = msg;
+  $("help-box").hidden = false;
+  const why = { ambiguous: "two or more next steps look equally good", unknown_state: "it has never seen this situation" }[data.reason] || data.reason;
+  $("help-text").textContent = `It is not sure what to do next (${why}). Choose what it should do:`;
+  const opts = $("help-options"), more = $("help-more");
+  opts.textContent = ""; more.textContent = "";
+  const options = data.options || [];
+  for (const o of options) opts.append(button(o, () => answerHelp(o)));
+  const rest = (data.choices || []).filter((c) => !options.includes(c));
+  for (const o of rest) more.append(button(o, () => answerHelp(o)));
+  $("help-more-box").hidden = !rest.length;
+}
+function hideHelp() { page.help = null; $("help-box").hidden = true; }
+async function answerHelp(text) {
+  const v = await command("correction", { text, instructor: instructor() }, text);
+  if (v.ok) hideHelp();
+}
+
+function showSuggestions(list) {
+  const box = $("suggestions");
+  box.textContent = "";
+  for (const s of list) {
+    const b = button(s.call, async () => {
+      const v = await command("demonstration", { action: "select", name: s.call, instructor: instructor() }, s.call);
+      if (v.ok) hideSuggestions();
+    });
+    b.title = `likelihood ${Number(s.likelihood).toFixed(2)}`;
+    box.append(b);
+  }
+  $("suggest-box").hidden = !list.length;
+}
+function hideSuggestions() { $("suggest-box").hidden = true; $("suggestions").textContent = ""; }
+
+// ---------------------------------------------------------------- state: the robot panel
+function onState(msg) {
+  page.state = msg;
+  const prevMode = page.mode;
+  page.mode = msg.mode;
+  const s = msg.state || {};
+  $("mode").textContent = { teach: "teaching (demonstration)", autonomous: "autonomous", paused: "paused", idle: "idle" }[msg.mode] || msg.mode;
+  $("running").textContent = msg.running || "nothing";
+  $("robot-at").textContent = s.robot ?? "–";
+  $("left-gripper").textContent = s["left gripper"] ?? "–";
+  $("right-gripper").textContent = s["right gripper"] ?? "–";
+  renderPlaces(s);
+  $("undo").disabled = $("finish").disabled = !(msg.mode === "teach" || (msg.mode === "paused" && prevMode === "teach"));
+  $("pause").disabled = msg.mode === "paused";
+  $("resume").disabled = msg.mode !== "paused";
+  if (msg.mode !== "teach" && msg.mode !== "paused") hideSuggestions();
+  if (!msg.running && page.builder.verb) scheduleRefresh(); // the world changed: what fits may have too
+}
+
+let refreshTimer = null;
+function scheduleRefresh() { clearTimeout(refreshTimer); refreshTimer = setTimeout(updateChoices, 60); }
+
+function renderPlaces(s) {
+  const v = page.vocab;
+  const objects = v ? v.objects : [];
+  const byPlace = new Map();
+  const containers = new Map(), others = [];
+  for (const [k, val] of Object.entries(s)) {
+    if (objects.includes(k)) {
+      if (!byPlace.has(val)) byPlace.set(val, []);
+      byPlace.get(val).push(k);
+      continue;
+    }
+    if (["robot", "left gripper", "right gripper"].includes(k)) continue;
+    const owner = v && [...v.objects, ...v.fixtures].find((n) => k.startsWith(n + " ") && objects.includes(k.slice(n.length + 1)));
+    if (owner) {
+      if (val !== "none" && val !== 0 && val !== false) {
+        if (!containers.has(owner)) containers.set(owner, []);
+        containers.get(owner).push(`${k.slice(owner.length + 1)} ${val}`);
+      }
+      continue;
+    }
+    if (/ layout$/.test(k) && val === "none") continue;
+    others.push([k, val]);
+  }
+  const places = $("places");
+  places.textContent = "";
+  for (const [place, objs] of [...byPlace.entries()].sort()) {
+    const li = document.createElement("li");
+    const b = document.createElement("b"); b.textContent = `${place}: `;
+    li.append(b, objs.join(", "));
+    places.append(li);
+  }
+  const cont = $("containers");
+  cont.textContent = "";
+  for (const [owner, items] of containers) {
+    const li = document.createElement("li");
+    const b = document.createElement("b"); b.textContent = `${owner}: `;
+    li.append(b, items.join(", "));
+    cont.append(li);
+  }
+  $("containers-box").hidden = !containers.size;
+  const oth = $("others");
+  oth.textContent = "";
+  for (const [k, val] of others) {
+    const li = document.createElement("li");
+    const b = document.createElement("b"); b.textContent = `${k}: `;
+    li.append(b, String(val));
+    oth.append(li);
+  }
+}
+
+// ---------------------------------------------------------------- camera
+let frameUrl = null;
+function showFrame(buf) {
+  const taken = new DataView(buf).getFloat64(0);
+  const blob = new Blob([buf.slice(8)], { type: "image/png" });
+  const url = URL.createObjectURL(blob);
+  const img = $("camera");
+  img.onload = () => {
+    page.frames.push({ age: Date.now() / 1000 - taken, at: performance.now() });
+    if (page.frames.length > 1000) page.frames.shift();
+    if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
+    frameUrl = url;
+  };
+  img.src = url;
+}
+
+// ---------------------------------------------------------------- library panel
+async function refreshLibrary() {
+  const answer = await ask("library", {});
+  const ul = $("library");
+  if (!answer.ok) return;
+  ul.textContent = "";
+  for (const sub of answer.subtasks) ul.append(libraryRow(sub));
+  $("library-empty").hidden = answer.subtasks.length > 0;
+}
+
+function libraryRow(sub) {
+  const li = document.createElement("li");
+  const head = document.createElement("div");
+  const name = document.createElement("strong"); name.textContent = `${sub.name}(${sub.parameters.join(", ")})`;
+  head.append(name, ` — used by ${sub.tasks.join(", ")}`);
+  const steps = document.createElement("div"); steps.className = "steps"; steps.textContent = sub.steps.join(" → ");
+  const row = document.createElement("div"); row.className = "row";
+  const rename = button(`Rename ${sub.name}`, () => {
+    row.textContent = "";
+    const label = document.createElement("label"); label.className = "sr-only";
+    const input = document.createElement("input"); input.type = "text"; input.value = sub.name;
+    input.id = `rename-${sub.name}`; label.htmlFor = input.id; label.textContent = `New name for ${sub.name}`;
+    const save = button("Save name", async () => {
+      const answer = await ask("library", { action: "rename", old: sub.name, new: input.value.trim() });
+      if (!answer.ok) { addEntry("error", "refused", `rename ${sub.name}: ${answer.error}`); cue("error"); }
+      refreshLibrary();
+    });
+    row.append(label, input, save, button("Cancel", refreshLibrary));
+    input.focus();
+  });
+  row.append(rename);
+  li.append(head, steps, row);
+  return li;
+}
+
+// ---------------------------------------------------------------- sound cues (seed 5.4.1.2), Web Audio
+let audio = null;
+function muted() { return localStorage.getItem(LS.mute) === "1"; }
+function cue(kind) {
+  if (muted()) return;
+  const tones = { ack: [[660, 0.07]], success: [[523, 0.09], [784, 0.14]], done: [[523, 0.09], [659, 0.09], [784, 0.18]],
+    error: [[196, 0.3, "sawtooth"]], help: [[880, 0.1], [660, 0.1], [880, 0.16]], suggestions: [[740, 0.08], [988, 0.1]],
+    learned: [[600, 0.06], [900, 0.08]] }[kind];
+  if (!tones) return;
+  try {
+    audio = audio || new (window.AudioContext || window.webkitAudioContext)();
+    let t = audio.currentTime + 0.01;
+    for (const [freq, dur, type] of tones) {
+      const osc = audio.createOscillator(), gain = audio.createGain();
+      osc.type = type || "sine"; osc.frequency.value = freq;
+      gain.gain.setValueAtTime(0.0001, t);
+      gain.gain.exponentialRampToValueAtTime(0.18, t + 0.01);
+      gain.gain.exponentialRampToValueAtTime(0.0001, t + dur);
+      osc.connect(gain).connect(audio.destination);
+      osc.start(t); osc.stop(t + dur + 0.02);
+      t += dur + 0.03;
+    }
+  } catch (e) { /* no audio device: the log still shows every cue */ }
+}
+function renderSound() { const b = $("sound"); b.setAttribute("aria-checked", muted() ? "false" : "true"); b.textContent = muted() ? "Sound off" : "Sound on"; }
+
+// ---------------------------------------------------------------- tutorial (seed 6.3.1), first visit only
+const TUTORIAL = [
+  ["Welcome", "This page lets you teach the robot a task by telling it what to do, one instruction at a time. It takes a minute to learn; you can skip this and reopen it with the Tutorial button.", null],
+  ["The camera", "This is what the robot's head camera sees, live. Look left and Look right turn its head; Look ahead brings it back.", "camera"],
+  ["The robot", "Here you see what it holds in each gripper, where things are, what containers hold, what it is doing and its mode (teaching, autonomous, paused).", "robot"],
+  ["Who you are", "Type your name in Instructor. The robot keeps what you teach under your name.", "teach"],
+  ["Start a demonstration", "Choose the task and press Start demonstration. The world is reset to the task's start, so every demonstration begins the same way.", "demo"],
+  ["Choose a verb", "An instruction starts with a verb: move to, pick up, put, … Press one.", "verbs"],
+  ["Then its words", "Only the objects, places, prepositions and amounts that make sense right now are offered. Press them in order.", "choices"],
+  ["Or type it", "You can also type an instruction (suggestions appear as you type) and press Enter or Send.", "typed"],
+  ["Listen and read", "Each instruction is acknowledged, then succeeds or fails with a reason. You hear a short sound for each, and the log shows them; Sound turns the sounds off.", "log"],
+  ["Mistakes", "Undo takes back the last instruction (the world goes back too). When the task is done, press Finished: the robot learns from it.", "demo"],
+  ["Skills it knows", "When your instructions start a skill the robot has learned before, it offers that skill as a button. Press it and the robot completes the skill for you.", "suggest"],
+  ["Learned skills", "All skills it has learned are listed here. Give a skill a better name with Rename.", "library"],
+  ["Let it work", "Run task lets the robot do the chosen task on its own. If it is unsure, it asks: press one of its options to answer.", "demo"],
+  ["Stop at any time", "Pause, Resume and Stop are always at the bottom of the screen.", "interrupts"],
+  ["Ready", "That is all. Enter your name, press Start demonstration and teach your first task.", null],
+];
+let tutStep = 0;
+function showTutorial(step) {
+  tutStep = Math.max(0, Math.min(TUTORIAL.length - 1, step));
+  const [title, text, target] = TUTORIAL[tutStep];
+  $("tutorial").hidden = false;
+  $("tut-count").textContent = `Tutorial, step ${tutStep + 1} of ${TUTORIAL.length}`;
+  $("tut-title").textContent = title;
+  $("tut-text").textContent = text;
+  $("tut-back").disabled = tutStep === 0;
+  $("tut-next").textContent = tutStep === TUTORIAL.length - 1 ? "Close tutorial" : "Next";
+  document.querySelectorAll(".tut-focus").forEach((el) => el.classList.remove("tut-focus"));
+  const el = target && document.querySelector(`[data-tut="${target}"]`);
+  if (el && !el.hidden) el.classList.add("tut-focus");
+}
+function closeTutorial() {
+  localStorage.setItem(LS.tutorial, "1");
+  $("tutorial").hidden = true;
+  document.querySelectorAll(".tut-focus").forEach((el) => el.classList.remove("tut-focus"));
+}
+
+// ---------------------------------------------------------------- wiring
+function button(text, onClick) {
+  const b = document.createElement("button");
+  b.type = "button"; b.textContent = text;
+  b.addEventListener("click", onClick);
+  return b;
+}
+
+function wire() {
+  $("instructor").value = localStorage.getItem(LS.instructor) || "";
+  $("instructor").addEventListener("change", () => localStorage.setItem(LS.instructor, $("instructor").value.trim()));
+  $("start").addEventListener("click", () => {
+    const task = $("task").value || (page.vocab && page.vocab.scenario);
+    localStorage.setItem(LS.instructor, $("instructor").value.trim());
+    command("demonstration", { action: "start", task, instructor: instructor() }, `start a demonstration of ${task}`);
+  });
+  $("undo").addEventListener("click", () => command("demonstration", { action: "undo", instructor: instructor() }, "undo"));
+  $("finish").addEventListener("click", () => command("demonstration", { action: "finish", instructor: instructor() }, "finish the demonstration"));
+  $("run-task").addEventListener("click", () => {
+    const task = $("task").value || (page.vocab && page.vocab.scenario);
+    command("execute", { task, initial: null, instructor: instructor() }, `run ${task}`);
+  });
+  for (const action of ["pause", "resume", "stop"]) {
+    $(action).addEventListener("click", () => command("interrupt", { action, instructor: instructor() }, action));
+  }
+  for (const dir of ["left", "ahead", "right"]) {
+    $(`look-${dir}`).addEventListener("click", async () => {
+      const a = await ask("view", { look: dir });
+      if (!a.ok) addEntry("error", "error", `look ${dir}: ${a.error}`);
+    });
+  }
+  $("typed").addEventListener("submit", (ev) => { ev.preventDefault(); sendInstruction(); });
+  $("instruction").addEventListener("input", onTyping);
+  $("clear").addEventListener("click", () => { page.builder = { verb: null, words: [], answer: null }; $("instruction").value = ""; renderBuilder(); });
+  $("sound").addEventListener("click", () => { localStorage.setItem(LS.mute, muted() ? "0" : "1"); renderSound(); if (!muted()) cue("ack"); });
+  $("tutorial-open").addEventListener("click", () => showTutorial(0));
+  $("tut-back").addEventListener("click", () => showTutorial(tutStep - 1));
+  $("tut-next").addEventListener("click", () => (tutStep === TUTORIAL.length - 1 ? closeTutorial() : showTutorial(tutStep + 1)));
+  $("tut-skip").addEventListener("click", closeTutorial);
+  renderSound();
+  renderBuilder();
+  if (localStorage.getItem(LS.tutorial) !== "1") showTutorial(0);
+  connect();
+}
+
+wire();
