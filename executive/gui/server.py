@@ -160,6 +160,13 @@ class Bridge:
     async def send(self, kind: str, body: dict) -> dict:
         if kind not in COMMANDS:
             return {"ok": False, "id": None, "error": f"unknown command {kind!r}; valid: {', '.join(COMMANDS)}"}
+        who = body.get("instructor") if isinstance(body, dict) else None
+        if isinstance(who, str):  # on the instructor's own key (PROTOCOL "Who may command")
+            try:
+                self.client.keys.command_for(kind, who)
+            except ValueError as exc:
+                return {"ok": False, "id": None, "error": f"Instructor: {exc}"}
+            return await asyncio.to_thread(self.client.send, kind, body, 10.0, instructor=who)
         return await asyncio.to_thread(self.client.send, kind, body, 10.0)
 
     async def ask(self, name: str, body: dict) -> dict:

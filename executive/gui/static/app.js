@@ -147,8 +147,8 @@ function renderBuilder() {
     note.textContent = a.slot ? `Ready: press Send, or choose ${a.before ? "'" + a.before + " …'" : "more"} (optional).`
       : "Ready: press Send.";
   } else if (!a.choices.length) {
-    const why = Object.values(a.refused)[0];
-    note.textContent = `Nothing can follow '${a.text}' now${why ? ": " + why : "."}`;
+    const [word, why] = Object.entries(a.refused)[0] || [];
+    note.textContent = `Nothing can follow '${a.text}' now${why ? ` (${word}: ${why})` : "."}`;
   } else {
     note.textContent = `Choose the ${({ object: "object", ref: "place or reference", relation: "preposition",
       amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
@@ -245,6 +245,7 @@ function onFeedback(msg, live) {
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
     text += " — the world was reset to the task's starting arrangement";
   }
+  if (msg.kind === "done") text += data.goal_reached ? " — goal reached" : " — goal not reached";
   if (msg.kind === "help") text += data.options && data.options.length ? ` — options: ${data.options.join(" | ")}` : "";
   if (msg.kind === "progress" && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).querySelector(".text").textContent = text;
@@ -510,6 +511,20 @@ function closeTutorial() {
   document.querySelectorAll(".tut-focus").forEach((el) => el.classList.remove("tut-focus"));
 }
 
+/** Where each object rests now (object → fixture), as `execute` takes it; null (and a log entry) if one is held. */
+function currentPlacement() {
+  const s = (page.state && page.state.state) || {}, v = page.vocab;
+  const held = v.objects.filter((o) => v.grippers.includes(s[o]));
+  if (held.length) {
+    addEntry("error", "error", `run from the world as it is now: the robot holds ${held.join(" and ")}; put it down first`);
+    cue("error");
+    return null;
+  }
+  const out = {};
+  for (const o of v.objects) if (v.fixtures.includes(s[o])) out[o] = s[o];
+  return out;
+}
+
 // ---------------------------------------------------------------- wiring
 function button(text, onClick) {
   const b = document.createElement("button");
@@ -530,7 +545,13 @@ function wire() {
   $("finish").addEventListener("click", () => command("demonstration", { action: "finish", instructor: instructor() }, "finish the demonstration"));
   $("run-task").addEventListener("click", () => {
     const task = $("task").value || (page.vocab && page.vocab.scenario);
-    command("execute", { task, initial: null, instructor: instructor() }, `run ${task}`);
+    let initial = null;
+    if ($("from").value === "now") {
+      initial = currentPlacement();
+      if (!initial) return;
+    }
+    // no instructor: the run decides with the task's shared diagram, and anyone may answer its questions
+    command("execute", { task, initial }, `run ${task}` + (initial ? " from the world as it is now" : ""));
   });
   for (const action of ["pause", "resume", "stop"]) {
     $(action).addEventListener("click", () => command("interrupt", { action, instructor: instructor() }, action));
