@@ -12,12 +12,6 @@ sys.path.insert(0, str(Path(__file__).parent.parent / "daemon"))  # DaemonProces
 from gui_helpers import ARTEFACTS, ensure_chromium  # noqa: E402
 
 
-def pytest_configure(config):
-    for marker, text in (("browser", "drives a real headless Chromium"), ("daemon", "spawns an `executive run` process"),
-                         ("slow", "takes more than ~5 s")):
-        config.addinivalue_line("markers", f"{marker}: {text}")
-
-
 @pytest.fixture(scope="session")
 def browser():
     executable = ensure_chromium()
