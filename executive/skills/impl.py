@@ -84,6 +84,9 @@ def put_target(b: Bound) -> tuple[tuple[float, float, float], str]:
     world = b.world
     if b.relation == "down":
         support = _surface_in_front(b)
+        parent = world.fixtures[support].spec.on
+        if parent and not world.rest_candidates(b.object, support, 1) and world.rest_candidates(b.object, parent, 1):
+            support = parent  # a full board: down beside it, not on top of what lies there
         return world.rest_position(b.object, support), support  # type: ignore[arg-type]
     if b.ref in world.fixtures:
         return world.rest_position(b.object, b.ref), b.ref  # type: ignore[arg-type]
