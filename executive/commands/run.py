@@ -63,6 +63,10 @@ def run(args) -> int:
     except ConfigError as exc:
         raise InputError(str(exc)) from exc
     library = open_library(args)
+    if library.read_only:
+        library.close()
+        raise InputError(f"library {str(library.directory)!r} is read-only (its file system or permissions); the"
+                         " daemon records every demonstration and run, so give it a writable --library")
     try:
         daemon = Daemon(scenario, library, robot=args.robot, zenoh_config=config, speed=args.speed,
                         seed=args.seed, goal=args.goal, noise=noise_from(args), gui=args.gui,

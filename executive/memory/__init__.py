@@ -10,6 +10,8 @@ from executive.memory.location import default_directory
 from executive.memory.models import Record, RecordInfo
 from executive.memory.records import RECORD_KINDS
 from executive.memory.schema import FILENAME, SCHEMA_VERSION
+from executive.memory.store import CorruptLibrary, LibraryError, LibraryUnavailable, ReadOnlyLibrary
 
 __all__ = ["Library", "Record", "RecordInfo", "RECORD_KINDS", "DIAGRAM_KINDS", "LISTING_KINDS",
-           "FILENAME", "SCHEMA_VERSION", "default_directory"]
+           "FILENAME", "SCHEMA_VERSION", "default_directory", "CorruptLibrary", "LibraryError",
+           "LibraryUnavailable", "ReadOnlyLibrary"]

@@ -6,14 +6,15 @@ so callers see one object with one lock and one file, whatever the tables look l
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import functools
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from executive.memory import diagrams, records
 from executive.memory.errors import choose
 from executive.memory.models import Record, RecordInfo
-from executive.memory.store import Store
+from executive.memory.store import StallHook, Store
 from executive.vocabulary import Step
 
 LISTING_KINDS: tuple[str, ...] = (*records.RECORD_KINDS, "diagram")
@@ -26,8 +27,25 @@ class Library:
     machine loses power. Meant for tests and benchmarks.
     """
 
-    def __init__(self, directory: str | Path, *, durable: bool = True, timeout: float = 30.0) -> None:
-        self._store = Store(directory, durable=durable, timeout=timeout)
+    def __init__(self, directory: str | Path, *, durable: bool = True, timeout: float = 30.0,
+                 read_only: bool | None = None) -> None:
+        self._store = Store(directory, durable=durable, timeout=timeout, read_only=read_only)
+
+    @property
+    def read_only(self) -> bool:
+        """Opened read-only (a read-only file system or no write permission): listing works, writes are refused."""
+        return self._store.read_only
+
+    def guard(self, on_stall: StallHook | None, on_resume: Callable[[], None] | None = None, *,
+              busy_timeout: float | None = None) -> None:
+        """Let the owner decide what happens while a write fails transiently (locked, full, I/O).
+
+        Every public method retries such failures; `on_stall(reason, attempt, seconds)` runs between
+        attempts (it may raise to give up) and `on_resume()` once a write succeeds again. A short
+        `busy_timeout` makes a held lock show up at once instead of inside SQLite's own wait."""
+        self._store.on_stall, self._store.on_resume = on_stall, on_resume
+        if busy_timeout is not None:
+            self._store.set_busy_timeout(busy_timeout)
 
     @property
     def directory(self) -> Path:
@@ -143,3 +161,18 @@ class Library:
     def __repr__(self) -> str:
         state = "closed" if self._store.closed else "open"
         return f"Library({str(self.directory)!r}, {state})"
+
+
+def _guarded(method: Callable) -> Callable:
+    @functools.wraps(method)
+    def guarded(self: Library, *args: Any, **kwargs: Any) -> Any:
+        return self._store.retrying(lambda: method(self, *args, **kwargs))
+    return guarded
+
+
+# Every public method is one transaction (or only reads), so each is retried as a whole while SQLite
+# reports a transient failure: "every library write is guarded", including methods added later.
+for _name, _value in list(vars(Library).items()):
+    if callable(_value) and not _name.startswith("_") and _name not in ("close", "guard"):
+        setattr(Library, _name, _guarded(_value))
+del _name, _value

@@ -23,7 +23,7 @@ from executive.hw.perception import perceive
 from executive.language import parse_option
 from executive.hw.world import World
 from executive.link import LinkServer, Verdict
-from executive.memory import Library
+from executive.memory import Library, LibraryError, LibraryUnavailable
 from executive.scenario import Scenario, ScenarioError
 from executive.session.execution import ExecutionSession
 from executive.session.learning import NothingToLearn, load_policy, saver, subtask_library
@@ -40,6 +40,11 @@ PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
 STATE_PERIOD = 0.1  # s between state publications while something moves
 CAMERA_PERIOD = 0.4  # s between camera frames while something moves (PROTOCOL: at least 2 per second)
 CAMERA_IDLE_PERIOD = 5.0  # s between frames while nothing moves (a page that just opened gets one soon)
+#: s between attempts of a library write that failed transiently (locked, disk full); commands are
+#: answered in between, so an interrupt waits at most this long
+LIBRARY_RETRY = 0.2
+#: s a command's own library write may stall before that command is refused (nothing of it stored)
+COMMAND_STALL = 3.0
 
 
 @dataclass
@@ -87,6 +92,11 @@ class Daemon:
         self._last_frame = 0.0
         #: (seconds to render + encode) per published frame, for bench/gui.py via the view query
         self.frame_times: list[float] = []
+        self._stalled: str | None = None  # why the library cannot be written now (the robot is held)
+        self._in_command: str | None = None  # the kind of command being handled (its writes may give up)
+        self._after_stall: list = []  # interrupts accepted during a stall, applied once it is over
+        self._signals = None
+        library.guard(self._library_stalled, self._library_resumed, busy_timeout=0.1)
         self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
                                queries={name: self._asker(name) for name in ("view", "vocabulary", "choices", "library")})
         self.publish_state()
@@ -126,7 +136,7 @@ class Daemon:
 
     @property
     def mode(self) -> str:
-        if self.paused:
+        if self.paused or self._stalled:
             return "paused"
         if self.run is not None and not self.run.finished:
             return "autonomous"
@@ -175,11 +185,17 @@ class Daemon:
                 slot.verdict = {"ok": False, "error": f"internal error while answering {slot.kind[4:]}: {exc}"}
             slot.done.set()
             return
+        self._in_command = slot.kind
         try:
             verdict = getattr(self, f"_on_{slot.kind}")(slot.request)
+        except LibraryError as exc:  # a write the command needed failed; the handlers write before they change
+            log.warning("the %s could not be carried out: %s", slot.kind, exc)
+            verdict = Verdict.reject(f"the library cannot be written, so the {slot.kind} was not carried out: {exc}")
         except Exception as exc:  # keep serving whatever one command did
             log.exception("handling %s failed", slot.kind)
             verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
+        finally:
+            self._in_command = None
         slot.verdict = verdict
         slot.done.set()
         commands_log.info("%s", _command_line(slot.kind, slot.request, verdict))
@@ -451,6 +467,67 @@ class Daemon:
         out = self.run.to_json()
         self.feedback("done", self.run_ref, f"run ended: {out['outcome']}", out)
 
+    # -- library faults (main thread, called by the library between attempts of a failed write) ------
+    def _library_stalled(self, reason: str, attempt: int, waited: float) -> None:
+        """A write failed transiently: hold the robot (nothing ticks while the write is pending), say why
+        once, answer commands meanwhile (interrupts accepted, the rest refused), then let it retry."""
+        if threading.current_thread() is not threading.main_thread():
+            time.sleep(LIBRARY_RETRY)  # only the main thread may touch the world and the command queue
+            return
+        if self._stalled is None:
+            self._stalled = reason
+            # ref null: the command in flight has not failed (its own success or error follows); data.during names it
+            self.feedback("error", None,
+                          f"the library cannot be written: {reason}; the robot is paused and the write is retried",
+                          {"reason": "library", "detail": reason, "paused": True,
+                           "during": self.current_ref or self.run_ref})
+            self.publish_state()
+        if self._stop.is_set() or (self._signals is not None and self._signals.pending()):
+            raise LibraryUnavailable(f"{reason}; given up because the daemon is shutting down")
+        if self._in_command is not None and waited >= COMMAND_STALL:
+            raise LibraryUnavailable(f"{reason} (for {waited:.0f} s); nothing of it was stored, try again")
+        deadline = time.perf_counter() + LIBRARY_RETRY
+        while (left := deadline - time.perf_counter()) > 0:
+            try:
+                slot = self.commands.get(timeout=left)
+            except queue.Empty:
+                break
+            self._answer_stalled(slot)
+
+    def _answer_stalled(self, slot: _Slot) -> None:
+        if slot.kind.startswith("ask_"):  # the page's read-only queries (camera view, vocabulary, ...)
+            self.process(slot)
+            return
+        if slot.kind == "interrupt":
+            ref = self._id("int")
+            self._after_stall.append(slot.request)
+            action = slot.request.action
+            slot.verdict = Verdict.accept(ref)
+            self.feedback("ack", ref, f"{action}: accepted; nothing moves while the library cannot be written, and"
+                          f" the {action} applies as soon as it can", {"action": action, "deferred": True})
+        else:
+            slot.verdict = Verdict.reject(f"the library cannot be written ({self._stalled}); the robot is paused"
+                                          " until it can, and only interrupts are taken meanwhile")
+        slot.done.set()
+
+    def _library_resumed(self) -> None:
+        if self._stalled is None:
+            return
+        self._stalled = None
+        self.feedback("success", None, "the library can be written again; resuming",
+                      {"reason": "library", "resumed": True, "during": self.current_ref or self.run_ref})
+        self._state_due = True
+
+    def _apply_deferred(self) -> None:
+        while self._after_stall:
+            request = self._after_stall.pop(0)
+            try:
+                verdict = self._on_interrupt(request)
+                if not verdict.ok:
+                    log.info("deferred %s: %s", request.action, verdict.error)
+            except Exception:
+                log.exception("applying a deferred %s failed", request.action)
+
     # -- the main loop ------------------------------------------------------------------------------
     def tick(self) -> bool:
         """Advance whatever is active by one tick; True when something moved."""
@@ -502,6 +579,7 @@ class Daemon:
 
     def serve(self, signals=None) -> None:
         """Run until `stop()` or, with `signals` (a link.ShutdownSignals), SIGINT/SIGTERM."""
+        self._signals = signals
         moved = False
         while not self._stop.is_set() and not (signals is not None and signals.pending()):
             try:
@@ -515,11 +593,17 @@ class Daemon:
                         self.process(self.commands.get_nowait())
                     except queue.Empty:
                         break
+            if self._after_stall:
+                self._apply_deferred()
             if self._state_due:
                 time.sleep(0)  # let the Zenoh thread take the GIL and send the verdict first
                 self._state_due = False
                 self.publish_state()
-            moved = self.tick()
+            try:
+                moved = self.tick()
+            except LibraryUnavailable as exc:  # only given up when shutting down; the write was rolled back
+                log.warning("stopping with a library write pending: %s", exc)
+                break
             if moved and self.running_text() != self._last_running or \
                     moved and time.perf_counter() - self._last_state >= STATE_PERIOD:
                 self._last_running = self.running_text()

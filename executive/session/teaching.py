@@ -321,11 +321,12 @@ class TeachingSession:
                                                     " after it has finished")
         if not self._undo:
             return CommandResult("undo", "refused", "nothing to undo: no instruction has been executed yet")
-        done = self._undo.pop()
+        done = self._undo[-1]
+        if self.library is not None and self.record_id is not None:  # first: a failed write changes nothing
+            self.library.drop_last_step(self.record_id)
+        self._undo.pop()
         self.world.restore(done.snapshot)
         self.measures.undo += 1
-        if self.library is not None and self.record_id is not None:
-            self.library.drop_last_step(self.record_id)
         self.steps.remove(done.step)
         return CommandResult("undo", "undone", None, done.step)
 
