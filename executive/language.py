@@ -20,7 +20,7 @@ import difflib
 import re
 from dataclasses import dataclass, field
 
-from executive.vocabulary import GRIPPERS, VERBS, Instruction, SubtaskCall
+from executive.vocabulary import CALL_RE, GRIPPERS, VERBS, Instruction, SubtaskCall
 
 #: synonyms a person may type → canonical verb
 VERB_SYNONYMS: dict[str, str] = {
@@ -56,7 +56,6 @@ _AMOUNT_RE = re.compile(r"^(?:(\d+)/(\d+)|(\d+(?:\.\d+)?))\s*(tbsps?|tbs|tablesp
 _DURATION_RE = re.compile(r"^(?:for )?(\d+(?:\.\d+)?)\s*(mins?|minutes?|s|secs?|seconds?)\.?$")
 #: an amount at the end of a pour sentence (the number may touch its unit: `2tbs`, as in Figure 6.12)
 _AMOUNT_TAIL = r"(all|\d+(?:\.\d+)?(?:/\d+)?\s*(?:tbsps?|tbs|tablespoons?|cups?)\.?)"
-_CALL_RE = re.compile(r"^([a-z_][a-z0-9_]*)\s*\((.*)\)$", re.IGNORECASE)
 
 VALID_AMOUNTS_TEXT = "N tbsp, N cup, N/M cup or all (e.g. 2 tbsp, 1/2 cup, all)"
 VALID_DURATIONS_TEXT = "N min or N s (e.g. wait 5 min, wait 30 s)"
@@ -301,7 +300,7 @@ def _call_argument(text: str, lex: Lexicon) -> str:
 
 def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | SubtaskCall:
     """An instruction, or a subtask call `name(arg, arg)`."""
-    m = _CALL_RE.match(_TRAILING.sub("", text.strip()))
+    m = CALL_RE.match(_TRAILING.sub("", text.strip()))
     if m:
         args = tuple(a.strip() for a in m.group(2).split(",") if a.strip())
         lex = lexicon or Lexicon()

@@ -7,9 +7,12 @@ library can store them without any layer knowing the others.
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Literal, Union
+from enum import StrEnum
+from typing import Union
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -25,6 +28,66 @@ VERBS: tuple[str, ...] = (
 PUT_RELATIONS: tuple[str, ...] = ("on", "in", "down", "left of", "right of")
 
 GRIPPERS: tuple[str, ...] = ("left gripper", "right gripper")
+#: the order a pick tries free grippers in when nothing says otherwise (the robot's right hand first)
+GRASP_ORDER: tuple[str, ...] = ("right gripper", "left gripper")
+
+#: a subtask call's syntax, `name(arg, ...)`: the one pattern language, decision and sessions share
+CALL_RE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*$")
+
+
+def canonical_json(obj: object) -> str:
+    """The one way stored documents are written: sorted keys, no whitespace, UTF-8 text kept,
+    no NaN; floats in Python's shortest round-trip form. Save → load → save is byte-identical,
+    which is what lets the library version documents by content."""
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+
+#: the option that ends a task (or returns from a subtask); one spelling for every layer
+DONE = "done"
+
+
+class Outcome(StrEnum):
+    """How an autonomous run ended (the `outcome` of `execute --json`; PROTOCOL.md).
+
+    A StrEnum: its members *are* the public JSON strings, so `json.dumps` and comparisons with
+    plain strings keep working while code gets a name the type checker knows.
+    """
+
+    SUCCESS = "success"
+    NEEDS_HELP = "needs_help"
+    FAILED = "failed"
+    STOPPED = "stopped"
+    RUNNING = "running"  # not finished yet (never in a final report)
+
+
+class Status(StrEnum):
+    """The result of one Step (an instruction the robot was given)."""
+
+    SUCCESS = "success"
+    FAILED = "failed"
+    REFUSED = "refused"  # a bad command: its precondition failed, it never ran
+    UNDONE = "undone"  # taken back by an undo or a correction
+
+
+class Reason(StrEnum):
+    """Why a run needs help or failed (`reason` in feedback and `execute --json`).
+
+    `ambiguous` and `unknown_state` are also what a diagram answers instead of a choice.
+    """
+
+    AMBIGUOUS = "ambiguous"  # a tie between the best options
+    UNKNOWN_STATE = "unknown_state"  # no evidence for this state
+    PRECONDITION = "precondition"  # the chosen instruction's precondition failed
+    MAX_STEPS = "max_steps"  # the run hit its step bound
+    LOOP = "loop"  # a state revisited with the same choice within a run, or subtask calls in a cycle
+
+
+class ChosenBy(StrEnum):
+    """Who chose a Step: an instructor, the task's diagram, or a subtask's diagram."""
+
+    INSTRUCTOR = "instructor"
+    DIAGRAM = "diagram"
+    SUBTASK = "subtask"
 
 
 class State(Mapping[str, Value]):
@@ -146,8 +209,7 @@ class SubtaskCall:
 
 Option = Union[Instruction, SubtaskCall]
 
-ChosenBy = Literal["instructor", "diagram", "subtask"]
-StepResult = Literal["success", "failed", "refused", "undone"]
+StepResult = Status  # the former name, kept for callers
 
 
 class Step(BaseModel):
@@ -161,9 +223,9 @@ class Step(BaseModel):
 
     index: int
     instruction: str
-    chosen_by: ChosenBy = "instructor"
+    chosen_by: ChosenBy = ChosenBy.INSTRUCTOR
     instructor: str | None = None
-    result: StepResult = "success"
+    result: Status = Status.SUCCESS
     reason: str | None = None
     state_before: dict[str, Value] = Field(default_factory=dict)
     state_after: dict[str, Value] = Field(default_factory=dict)
@@ -176,4 +238,4 @@ class Step(BaseModel):
     @property
     def learnable(self) -> bool:
         """Only executed steps are evidence of what to do; refusals and undone steps are not."""
-        return self.result in ("success", "failed")
+        return self.result in (Status.SUCCESS, Status.FAILED)

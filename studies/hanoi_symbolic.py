@@ -13,11 +13,12 @@ from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from executive.decision.policy import Action, resolve
 from executive.language import parse
 from studies import hanoi as h
 from studies.hanoi_instructions import instructions_for_path
 
-GRIPPERS = ("right gripper", "left gripper")  # a free one: right first, as the robot does
+from executive.vocabulary import GRASP_ORDER as GRIPPERS  # a free one: right first, as the robot does
 HOME = "home"
 
 
@@ -115,18 +116,10 @@ def run_policy(policy, start: str, *, max_steps: int = 200, robot: str = HOME) -
                 if all(state[d] in h.PEG_CODE for d in h.DISKS) else None}
 
     for _ in range(max_steps * 4):
-        choice = policy.decide(state, stack)
-        if choice.kind != "choice":
+        choice = resolve(policy, state, stack)
+        if not choice.chosen:
             return result(choice.kind, choice.options)
-        if choice.action == "call":
-            if len(stack) > 16:
-                return result("loop")
-            stack.append(policy.frame_for_call(choice.text, stack))
-            continue
-        if choice.action == "return":
-            stack.pop()
-            continue
-        if choice.action == "finish":
+        if choice.action == Action.FINISH:
             return result("solved" if code(state) == h.GOAL else "failed")
         if len(steps) >= max_steps:
             return result("loop")

@@ -12,9 +12,10 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping, Sequence
 
+from executive.decision.policy import Action, resolve
 from executive.language import parse
+from executive.vocabulary import GRASP_ORDER as GRIPPERS
 
-GRIPPERS = ("right gripper", "left gripper")
 
 
 class Refused(ValueError):
@@ -120,16 +121,10 @@ def run_policy(policy, start: Mapping[str, str], *, max_steps: int = 200) -> dic
     stack = [policy.root()]
     steps: list[str] = []
     for _ in range(max_steps * 4):
-        choice = policy.decide(state, stack)
-        if choice.kind != "choice":
+        choice = resolve(policy, state, stack)
+        if not choice.chosen:
             return {"outcome": choice.kind, "steps": steps, "options": list(choice.options), "state": state}
-        if choice.action == "call":
-            stack.append(policy.frame_for_call(choice.text, stack))
-            continue
-        if choice.action == "return":
-            stack.pop()
-            continue
-        if choice.action == "finish":
+        if choice.action == Action.FINISH:
             return {"outcome": "finished", "steps": steps, "options": [], "state": state}
         if len(steps) >= max_steps:
             break

@@ -15,16 +15,14 @@ from py_trees.common import Access, Status
 
 from executive.bt.leaves import NAMESPACE
 from executive.language import Lexicon, parse, parse_option
-from executive.decision.policy import Choice, Frame
-from executive.vocabulary import Instruction, SubtaskCall
-
-MAX_NESTING = 16
+from executive.decision.policy import Action, Choice, Frame, Policy, resolve
+from executive.vocabulary import DONE, ChosenBy, Instruction, SubtaskCall
 
 
 class Decide(py_trees.behaviour.Behaviour):
     """update(): SUCCESS with `instruction` (+ `chosen_by`, `parent`) written; RUNNING while waiting for help."""
 
-    def __init__(self, policy, lexicon: Lexicon, *, namespace: str = NAMESPACE,
+    def __init__(self, policy: Policy, lexicon: Lexicon, *, namespace: str = NAMESPACE,
                  on_help: Callable[[Choice, list[Frame]], None] | None = None) -> None:
         super().__init__("Decide")
         self.policy = policy
@@ -64,27 +62,15 @@ class Decide(py_trees.behaviour.Behaviour):
         if self.help is not None:
             self.feedback_message = f"waiting for help ({self.help.kind})"
             return Status.RUNNING
-        state = self.bb.state
-        for _ in range(MAX_NESTING):
-            choice = self.policy.decide(state, self.stack)
-            if choice.kind != "choice":
-                self.help = choice
-                if self.on_help is not None:
-                    self.on_help(choice, list(self.stack))
-                self.feedback_message = f"help: {choice.kind}"
-                return Status.RUNNING
-            if choice.action == "call":
-                self.stack.append(self.policy.frame_for_call(choice.text, self.stack))
-                continue
-            if choice.action == "return":
-                self.stack.pop()
-                continue
-            if choice.action == "finish":
-                self.bb.finished = True
-                return self._write(Instruction("done"), "diagram", choice)
-            chosen_by = "diagram" if len(self.stack) == 1 else "subtask"
-            return self._write(parse(choice.text, self.lexicon), chosen_by, choice)
-        self.help = Choice("unknown_state", diagram=self.stack[-1].diagram)
-        if self.on_help is not None:
-            self.on_help(self.help, list(self.stack))
-        return Status.RUNNING
+        choice = resolve(self.policy, self.bb.state, self.stack)
+        if not choice.chosen:
+            self.help = choice
+            if self.on_help is not None:
+                self.on_help(choice, list(self.stack))
+            self.feedback_message = f"help: {choice.kind}"
+            return Status.RUNNING
+        if choice.action == Action.FINISH:
+            self.bb.finished = True
+            return self._write(Instruction(DONE), ChosenBy.DIAGRAM, choice)
+        chosen_by = ChosenBy.DIAGRAM if len(self.stack) == 1 else ChosenBy.SUBTASK
+        return self._write(parse(choice.text, self.lexicon), chosen_by, choice)

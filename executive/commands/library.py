@@ -80,8 +80,7 @@ def stats(args, task: str) -> int:
 
 
 def rename(args, old: str, new: str) -> int:
-    from executive.decision import HierarchicalPolicy
-    from executive.decision.policy import policy_from_json
+    from executive.decision import policy_from_json
 
     library = open_library(args)
     try:
@@ -92,14 +91,14 @@ def rename(args, old: str, new: str) -> int:
                 newest = [v["version"] for v in library.diagram_versions(task) if v["instructor"] == who]
                 blob = library.load_diagram(task, version=max(newest))[1]
                 policy = policy_from_json(blob, task)
-                if not isinstance(policy, HierarchicalPolicy) or old not in policy.subtasks:
+                if old not in policy.subtasks:
                     continue
                 try:
                     policy.rename(old, new)
                 except ValueError as exc:
                     raise InputError(str(exc)) from exc
                 library.save_diagram(task, policy.to_json(), instructor=who,
-                                     meta={"format": "hierarchical", "source": f"rename {old} -> {new}"})
+                                     meta={"format": policy.kind, "source": f"rename {old} -> {new}"})
                 touched.append(task if who is None else f"{task} ({who})")
         if old in library.diagram_names(kind="subtask"):
             try:

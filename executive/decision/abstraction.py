@@ -25,14 +25,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from executive.language import LanguageError, parse, parse_option
-from executive.vocabulary import Instruction, SubtaskCall
+from executive.vocabulary import CALL_RE, DONE, Instruction, SubtaskCall
 
 #: parameter names, in order of first appearance in a pattern
 LETTERS = tuple("ABCDEFGHIJKLMNOPQRSTUVWXYZ")
 OTHER = "other"
 NOT_A_FEATURE = "n/a"  # a parameter bound to something with no feature of its own (a peg)
-DONE = "done"
-CALL_RE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\((.*)\)\s*$")
 #: head amount of an instruction whose amount is its last argument (pours)
 AMOUNT_ARG = "#amount"
 AMOUNT_VERBS = ("pour",)

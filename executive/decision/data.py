@@ -16,6 +16,12 @@ import numpy as np
 
 Value = Union[str, bool, int]
 
+#: the decision node (and, merged with the value node, the data's last column) and the value node
+DECISION = "action"
+VALUE = "value"
+#: utilities closer than this are a tie
+TIE = 1e-9
+
 _TYPE_RANK = {bool: 0, int: 1, str: 2}
 
 

@@ -17,12 +17,9 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from .data import Value, check_value, sort_key, value_key
+from . import io
+from .data import DECISION, TIE, VALUE, Value, check_value, sort_key, value_key
 from .inference import posterior
-
-DECISION = "action"
-VALUE = "value"
-TIE = 1e-9
 
 
 @dataclass(frozen=True, slots=True)
@@ -353,27 +350,42 @@ class InfluenceDiagram:
         np.add.at(darr, tuple(cols[p] for p in self._dparents) + (omap[y],), w)
         return new_counts, darr
 
-    # -- I/O (implemented in io.py) --------------------------------------------------------
+    # -- I/O (io.py) ------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        return io.to_dict(self)
+
     def to_json(self) -> str:
-        from .io import to_json
-        return to_json(self)
+        return io.to_json(self)
+
+    @classmethod
+    def from_dict(cls, obj: dict) -> "InfluenceDiagram":
+        return cls(**io.arguments(obj))
 
     @classmethod
     def from_json(cls, text: str) -> "InfluenceDiagram":
-        from .io import from_json
-        return from_json(text)
+        return cls(**io.arguments(io.loads(text)))
 
     def to_bifxml(self, informational: bool = True) -> str:
-        from .io import to_bifxml
-        return to_bifxml(self, informational=informational)
+        return io.to_bifxml(self, informational=informational)
 
     def to_dot(self) -> str:
-        from .io import to_dot
-        return to_dot(self)
+        return io.to_dot(self)
 
     def show(self) -> str:
-        from .io import show
-        return show(self)
+        return io.show(self)
+
+    def with_options(self, fn) -> "InfluenceDiagram":
+        """The same diagram with each option text mapped through fn (options kept sorted): a
+        subtask renamed in every call of it changes no decision."""
+        mapped = [fn(o) for o in self._options]
+        if mapped == list(self._options):
+            return self
+        if len(set(mapped)) != len(mapped):
+            raise ValueError("renaming would merge two options")
+        order = sorted(range(len(mapped)), key=lambda i: mapped[i])
+        return InfluenceDiagram(features=self._features, domains=self._domains, options=[mapped[i] for i in order],
+                                parents=self._parents, counts=self._counts, decision_parents=self._dparents,
+                                decision_counts=self._dcounts[..., order], prior=self.prior)
 
     def __repr__(self) -> str:
         return (f"InfluenceDiagram(features={list(self._features)}, options={len(self._options)}, "

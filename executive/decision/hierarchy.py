@@ -1,65 +1,36 @@
-"""Hierarchical parametrised tasks (seed 3.2.3, 4.1.2 step 3): learning and the policy the tree asks.
+"""The hierarchical policy the Decide node asks (seed 3.2.3, 4.1.2 step 3): a task diagram plus
+one parametrised diagram per subtask, and a call stack of frames between them.
 
-Learning (`learn_policy`):
+`decide()` asks the diagram of the top frame, seen through the frame's binding, and writes its
+answer back in concrete names; `correct()` is Algorithm 4.1 on the diagram that decided, with the
+texts written over that frame's parameters so the correction holds for every binding; `rename()`
+is the operator's renaming of a subtask everywhere. Learning lives in learn_hierarchy.py, the
+JSON documents in policy_io.py.
 
-1. Identify subtasks (subtasks.find_subtasks, Algorithm 4.3) and take the library's known
-   subtasks whose primitive pattern occurs in these demonstrations (or that they call).
-   An identified pattern equal to a known one *is* the known one (reuse keeps its name and
-   its diagram).
-2. Rewrite bottom-up: subtasks in order of length, shortest first. Each one's template is its
-   primitive pattern rewritten with the shorter ones (fetch_put = `fetch(A, B)`, `put A on B`
-   when fetch is known), then every demonstration is rewritten left to right, each instance
-   becoming one call with its binding (`fetch_put(blue disk, right peg)`).
-3. Learn one diagram per new subtask from its instances, over features relative to its
-   parameters (abstraction.py), with options over the parameters and `done` at the instance's
-   end; then the task's diagram from the rewritten demonstrations (primitives, calls, `done`).
-
-Which features a caller sees: a subtask *owns* a context feature when its instances change it
-and always leave it with the same relative value (the robot ends `at B`, the gripper ends
-`empty`): the subtask determines it, so it says nothing to the caller that the call did not,
-and a caller deciding on it would call states unknown merely because the robot stands
-elsewhere (Hanoi from the robot's home pose). A caller does not see the features owned by the
-subtasks it calls, unless seeing one resolves conflicting demonstrations (a group of states,
-equal on the visible features, whose demonstrated choices disagree more than with it): then
-it is kept. For Hanoi the top level decides on the three disks' pegs, as in section 6.1.4.
-
-Per instructor (section 6.4.3): with `instructor=X`, X's demonstrations weigh
-`instructor_weight` and the others 1, as background.
+Which features the task's diagram sees: all but `hidden` (features owned by the subtasks it
+calls, see learn_hierarchy.py) and, when learning needed it, a `whole state` feature (below).
 """
 
 from __future__ import annotations
 
-import json
-from collections import defaultdict
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
+from executive.vocabulary import CALL_RE, DONE, canonical_json
 
-from . import io
-from .abstraction import (CALL_RE, DONE, Token, abstract_text, build_abstraction, render, substitute, tokenize,
-                          unify)
-from .diagram import DECISION, InfluenceDiagram
-from .learn import learn
-from .naming import check_name, generate_name
-from .policy import Choice, Frame
-from .subtasks import Demonstration, Subtask, as_demonstrations, find_in_tokens
+from . import policy_io
+from .abstraction import abstract_text, render, substitute, tokenize
+from .diagram import InfluenceDiagram
+from .naming import check_name
+from .policy import CHOICE, Action, Choice, Frame, resolve
+from .subtask import Subtask
 
-FORMAT = "executive.hierarchical-policy"
-PART_FORMAT = "executive.policy-part"
-VERSION = 1
-INSTRUCTOR_WEIGHT = 10.0
-TOP_MAX_PARENTS = 8
-
-
-def _dumps(obj: Any) -> str:
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
-
-
-# -- the policy ------------------------------------------------------------------------------------
 
 class HierarchicalPolicy:
-    """A task diagram plus subtask diagrams; implements the Decide node's policy interface."""
+    """A task diagram plus subtask diagrams; implements the Policy protocol (policy.py)."""
+
+    kind = "hierarchical"
 
     def __init__(self, task: str, diagrams: Mapping[str, InfluenceDiagram], subtasks: Mapping[str, Subtask],
                  hidden: Sequence[str] = (), instructor: str | None = None, whole: Sequence[str] = ()) -> None:
@@ -93,17 +64,17 @@ class HierarchicalPolicy:
         binding = frame.bound
         d = self.diagrams[frame.diagram].decide(self.view(frame.diagram, state, binding))
         utilities = {substitute(o, binding): u for o, u in d.utilities.items()}
-        if d.kind != "choice":
+        if d.kind != CHOICE:
             return Choice(d.kind, options=tuple(substitute(o, binding) for o in d.options),
                           diagram=frame.diagram, utilities=utilities)
         text = substitute(d.option, binding)
         if d.option == DONE:
-            action = "finish" if len(stack) == 1 else "return"
+            action = Action.FINISH if len(stack) == 1 else Action.RETURN
         elif CALL_RE.match(text):
-            action = "call"
+            action = Action.CALL
         else:
-            action = "instruction"
-        return Choice("choice", action, text, (text,), frame.diagram, utilities)
+            action = Action.INSTRUCTION
+        return Choice(CHOICE, action, text, (text,), frame.diagram, utilities)
 
     def choices(self, stack: Sequence[Frame]) -> list[str]:
         """Every option the deciding diagram knows, bound to the frame (what a help request offers)."""
@@ -163,22 +134,10 @@ class HierarchicalPolicy:
         stack = list(stack)
         if not wrong_text:
             return stack
+        wrong = wrong_text.strip()
         walk = list(stack)
-        for _ in range(16):
-            c = self.decide(state, walk)
-            if c.kind != "choice" or c.action in ("instruction", "finish"):
-                break
-            if c.action == "call":
-                if c.text == wrong_text:
-                    break
-                walk.append(self.frame_for_call(c.text, walk))
-            elif c.action == "return":
-                if len(walk) == 1:
-                    break
-                walk.pop()
-        else:
-            return stack
-        return walk if c.kind == "choice" and c.text == wrong_text.strip() else stack
+        c = resolve(self, state, walk, stop=lambda c: c.text == wrong)
+        return walk if c.chosen and c.text == wrong else stack
 
     # -- operator actions ---------------------------------------------------------------------
     def rename(self, old: str, new: str) -> None:
@@ -197,7 +156,7 @@ class HierarchicalPolicy:
             t = tokenize(text)
             return render(("c", new, t.head[2]), t.args) if t.head[1] == old else text
 
-        self.diagrams = {(new if n == old else n): rename_options(d, ren) for n, d in self.diagrams.items()}
+        self.diagrams = {(new if n == old else n): d.with_options(ren) for n, d in self.diagrams.items()}
         self.subtasks = {(new if n == old else n): replace(s, name=new if n == old else s.name,
                                                             template=tuple(ren(t) for t in s.template))
                          for n, s in self.subtasks.items()}
@@ -206,67 +165,29 @@ class HierarchicalPolicy:
         """The subtasks with their diagrams, as `learn_policy(library_subtasks=...)` takes them."""
         return {n: (s, self.diagrams[n]) for n, s in self.subtasks.items()}
 
-    # -- serialisation ------------------------------------------------------------------------
+    # -- serialisation (the documents are policy_io's) -------------------------------------
     def to_dict(self) -> dict:
-        out = {"format": FORMAT, "version": VERSION, "task": self.task, "instructor": self.instructor,
-               "hidden": list(self.hidden),
-               "subtasks": [self.subtasks[n].to_dict() for n in sorted(self.subtasks)],
-               "diagrams": {n: io.to_dict(d) for n, d in self.diagrams.items()}}
-        if self.whole:
-            out["whole"] = list(self.whole)
-        return out
+        return policy_io.bundle(self.task, self.instructor, self.hidden, self.whole, self.subtasks, self.diagrams)
 
     def to_json(self) -> str:
-        return _dumps(self.to_dict())
+        return canonical_json(self.to_dict())
 
     @classmethod
     def from_dict(cls, obj: Mapping) -> "HierarchicalPolicy":
-        if obj.get("format") != FORMAT:
-            raise ValueError(f"not a hierarchical policy (format {obj.get('format')!r}, expected {FORMAT!r})")
-        if obj.get("version") != VERSION:
-            raise ValueError(f"hierarchical policy version {obj.get('version')!r} is not supported (this reads {VERSION})")
-        subtasks = {s["name"]: Subtask.from_dict(s) for s in obj["subtasks"]}
-        diagrams = {n: io.from_dict(d) for n, d in obj["diagrams"].items()}
-        return cls(obj["task"], diagrams, subtasks, obj["hidden"], obj.get("instructor"), obj.get("whole", ()))
+        return cls(**policy_io.unbundle(obj))
 
     @classmethod
     def from_json(cls, text: str) -> "HierarchicalPolicy":
-        try:
-            obj = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"hierarchical policy JSON is malformed: {e}") from None
-        return cls.from_dict(obj)
+        return cls(**policy_io.unbundle(policy_io.loads(text, "hierarchical policy")))
 
     def parts(self) -> dict[str, str]:
         """One JSON document per diagram (the diagram plus what the policy needs to use it), so the
         library can version each diagram on its own; `from_parts` puts them back together."""
-        out = {}
-        for n, d in self.diagrams.items():
-            meta = ({"kind": "task", "hidden": list(self.hidden), "instructor": self.instructor} if n == self.task
-                    else {"kind": "subtask", "subtask": self.subtasks[n].to_dict()})
-            if n == self.task and self.whole:
-                meta["whole"] = list(self.whole)
-            out[n] = _dumps({"format": PART_FORMAT, "version": VERSION, "name": n, "diagram": io.to_dict(d), **meta})
-        return out
+        return policy_io.parts(self.task, self.instructor, self.hidden, self.whole, self.subtasks, self.diagrams)
 
     @classmethod
     def from_parts(cls, parts: Mapping[str, str]) -> "HierarchicalPolicy":
-        task, hidden, instructor, whole = None, (), None, ()
-        diagrams, subtasks = {}, {}
-        for text in parts.values():
-            obj = json.loads(text)
-            if obj.get("format") != PART_FORMAT or obj.get("version") != VERSION:
-                raise ValueError(f"not a policy part (format {obj.get('format')!r} version {obj.get('version')!r})")
-            diagrams[obj["name"]] = io.from_dict(obj["diagram"])
-            if obj["kind"] == "task":
-                if task is not None:
-                    raise ValueError(f"two task diagrams: {task} and {obj['name']}")
-                task, hidden, instructor, whole = obj["name"], obj["hidden"], obj.get("instructor"), obj.get("whole", ())
-            else:
-                subtasks[obj["name"]] = Subtask.from_dict(obj["subtask"])
-        if task is None:
-            raise ValueError("the parts hold no task diagram")
-        return cls(task, diagrams, subtasks, hidden, instructor, whole)
+        return cls(**policy_io.unparts(parts))
 
     def __repr__(self) -> str:
         subs = ", ".join(s.signature for s in self.subtasks.values())
@@ -282,247 +203,6 @@ def _fits(text: str, binding: Mapping[str, str]) -> bool:
     return all(n in bound for n in tokenize(text).names)
 
 
-def rename_options(d: InfluenceDiagram, fn) -> InfluenceDiagram:
-    """The same diagram with each option text mapped through fn (options kept sorted)."""
-    mapped = [fn(o) for o in d.options]
-    if mapped == list(d.options):
-        return d
-    if len(set(mapped)) != len(mapped):
-        raise ValueError("renaming would merge two options")
-    order = sorted(range(len(mapped)), key=lambda i: mapped[i])
-    dc = d.counts(DECISION)[..., order]
-    return InfluenceDiagram(features=d.features, domains=d.domains, options=[mapped[i] for i in order],
-                            parents={f: d.parents(f) for f in d.features},
-                            counts={f: d.counts(f) for f in d.features}, decision_parents=d.decision_parents,
-                            decision_counts=dc, prior=d.prior)
-
-
-# -- learning -----------------------------------------------------------------------------------
-
-class _Item:
-    __slots__ = ("state", "token")
-
-    def __init__(self, state: dict, token: Token) -> None:
-        self.state, self.token = state, token
-
-
-def _known(library_subtasks) -> dict[str, tuple[Subtask, InfluenceDiagram]]:
-    if library_subtasks is None:
-        return {}
-    if hasattr(library_subtasks, "library"):
-        return library_subtasks.library()
-    if isinstance(library_subtasks, Mapping):
-        return dict(library_subtasks)
-    out: dict[str, tuple[Subtask, InfluenceDiagram]] = {}
-    for src in library_subtasks:
-        out.update(src.library() if hasattr(src, "library") else dict(src))
-    return out
-
-
-def _occurs(flat: Sequence[str], params: Sequence[str], tokens: Sequence[Sequence[Token]]) -> bool:
-    pat = [tokenize(t) for t in flat]
-    for toks in tokens:
-        for i in range(len(toks) - len(pat) + 1):
-            if unify(pat, toks[i:i + len(pat)], params) is not None:
-                return True
-    return False
-
-
-def _expand(pattern: Sequence[str], subtasks: Mapping[str, Subtask]) -> tuple[str, ...]:
-    """A pattern with calls written out in primitive instructions (over the same parameters)."""
-    out: list[str] = []
-    for text in pattern:
-        t = tokenize(text)
-        if t.is_call and t.head[1] in subtasks:
-            st = subtasks[t.head[1]]
-            out += [substitute(x, dict(zip(st.params, t.args))) for x in st.flat]
-        else:
-            out.append(text)
-    return tuple(out)
-
-
-def _rewrite(items: list[_Item], template: Sequence[Token], st: Subtask, on_instance=None) -> list[_Item]:
-    """Left to right, every window matching the template becomes one call of `st`."""
-    out, i, L = [], 0, len(template)
-    while i < len(items):
-        binding = unify(template, [it.token for it in items[i:i + L]], st.params) if i + L <= len(items) else None
-        if binding is None or set(binding) != set(st.params):
-            out.append(items[i])
-            i += 1
-            continue
-        args = tuple(binding[p] for p in st.params)
-        if on_instance is not None:
-            on_instance(items[i:i + L], i + L, binding)
-        out.append(_Item(items[i].state, Token(("c", st.name, len(args)), args)))
-        i += L
-    return out
-
-
-def _conflicts(rows: Sequence[tuple[dict, str, float]], hidden: set[str]) -> float:
-    """Demonstrated weight a view without `hidden` cannot reproduce: in each group of equal views,
-    everything but the most demonstrated option (a majority rule's errors; a tie counts too)."""
-    groups: dict[tuple, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-    for s, o, w in rows:
-        key = tuple(sorted(((f, repr(v)) for f, v in s.items() if f not in hidden)))
-        groups[key][o] += w
-    return sum(sum(opts.values()) - max(opts.values()) for opts in groups.values())
-
-
-def _choose_hidden(rows: Sequence[tuple[dict, str, float]], owned: set[str]) -> tuple[str, ...]:
-    hidden = set(owned)
-    current = _conflicts(rows, hidden)
-    for f in sorted(owned):
-        trial = hidden - {f}
-        c = _conflicts(rows, trial)
-        if c < current - 1e-9:
-            hidden, current = trial, c
-    return tuple(sorted(hidden))
-
-
-def _owned(abstraction, instances) -> tuple[str, ...]:
-    """Context features the instances change and always leave with one relative value."""
-    out = []
-    for f in abstraction.context:
-        changed, ends = False, set()
-        for states, binding in instances:
-            vals = [abstraction.relative(s, binding).get(f) for s in states]
-            changed = changed or len(set(map(repr, vals))) > 1
-            ends.add(repr(vals[-1]))
-        if changed and len(ends) == 1:
-            out.append(f)
-    return tuple(out)
-
-
-def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, instructor: str | None = None,
-                 instructor_weight: float = INSTRUCTOR_WEIGHT, min_len: int = 2, max_len: int = 4,
-                 threshold: float = 0.1, max_parents: int | None = None, identify: bool = True) -> HierarchicalPolicy:
-    """Learn the task's hierarchy of diagrams from demonstrations (see the module docstring).
-
-    demos: lists of (state, text) ending with (final state, "done"), or Demonstration / dicts with
-    `steps`, `instructor`, `weight`. A demonstration may already contain subtask calls (a
-    suggestion the instructor selected): they must name a library subtask.
-    max_parents: the learner's bound; None = 4 for subtasks and up to TOP_MAX_PARENTS for the task,
-    whose choice may depend on every object the task moves (table setting's six placements).
-    """
-    ds: list[Demonstration] = as_demonstrations(demos)
-    if not ds:
-        raise ValueError(f"no demonstrations of task '{task}' to learn from")
-    weights = [d.weight * (instructor_weight if instructor is not None and d.instructor == instructor else 1.0)
-               for d in ds]
-    known = _known(library_subtasks)
-    seqs = [[_Item(s, tokenize(t)) for s, t in d.actions] for d in ds]
-    finals = [d.steps[-1][0] if d.steps and d.steps[-1][1] == DONE else None for d in ds]
-    tokens = [[it.token for it in seq] for seq in seqs]
-    entities = {a for toks in tokens for t in toks for a in t.names}
-
-    # which subtasks: known ones that occur or are called, plus the identified ones
-    called = {t.head[1] for toks in tokens for t in toks if t.is_call}
-    unknown_calls = called - set(known)
-    if unknown_calls:
-        raise ValueError(f"the demonstrations call unknown subtasks {sorted(unknown_calls)};"
-                         f" known: {sorted(known) or 'none'}")
-    use: dict[str, tuple[Subtask, InfluenceDiagram]] = {}
-
-    def need(name: str) -> None:
-        if name in use:
-            return
-        st, d = known[name]
-        use[name] = (st, d)
-        for t in st.template:
-            if CALL_RE.match(t):
-                need(tokenize(t).head[1])
-
-    for name in sorted(known):
-        st, _d = known[name]
-        if name in called or _occurs(st.flat, st.params, tokens):
-            need(name)
-    # known subtasks first, shortest first: reuse is decided before anything new is looked for
-    taken = set(known) | {task}
-    done_subtasks: list[Subtask] = []
-    subtasks: dict[str, Subtask] = {}
-    diagrams: dict[str, InfluenceDiagram] = {}
-    for name in sorted(use, key=lambda n: (len(use[n][0].flat), n)):
-        st, d = use[name]
-        subtasks[name], diagrams[name] = st, d
-        seqs = [_rewrite(seq, [tokenize(t) for t in st.template], st) for seq in seqs]
-        done_subtasks.append(st)
-    by_flat = {st.flat: n for n, (st, _d) in known.items()}
-    new_patterns: list[tuple[tuple[str, ...], tuple[str, ...]]] = []
-    if identify:
-        found = find_in_tokens([[it.token for it in seq] for seq in seqs], min_len, max_len, threshold,
-                               {n: len(st.flat) for n, st in subtasks.items()},
-                               {n: (st.params, st.flat) for n, st in subtasks.items()})
-        for c in sorted(found, key=lambda c: (c.length, c.pattern)):
-            flat = _expand(c.pattern, subtasks)
-            if flat in by_flat and by_flat[flat] in use:
-                continue
-            new_patterns.append((c.pattern, c.params))
-
-    for pattern, params in new_patterns:
-        flat = _expand(pattern, subtasks)
-        # its template: the flat pattern rewritten with the shorter subtasks
-        tmpl_items = [_Item({}, tokenize(t)) for t in pattern]
-        for shorter in done_subtasks:
-            if len(shorter.flat) < len(flat) and shorter.name not in use:
-                tmpl_items = _rewrite(tmpl_items, [tokenize(t) for t in shorter.template], shorter)
-        template = tuple(it.token.text for it in tmpl_items)
-        name = generate_name(flat, taken)
-        taken.add(name)
-        placeholder = Subtask(name, tuple(params), template, tuple(flat), build_abstraction(params, [], set()))
-        instances: list[tuple[list[_Item], dict, dict, float]] = []
-        for di, seq in enumerate(seqs):
-            def on_instance(window, end, binding, di=di, seq=seq):
-                end_state = seq[end].state if end < len(seq) else finals[di]
-                instances.append((window, end_state, binding, weights[di]))
-            seqs[di] = _rewrite(seq, [tokenize(t) for t in template], placeholder, on_instance)
-        if not instances:
-            continue
-        inst_states = [([it.state for it in w] + ([e] if e is not None else []), b) for w, e, b, _w in instances]
-        abstraction = build_abstraction(params, inst_states, entities)
-        owned = _owned(abstraction, inst_states)
-        callees = {tokenize(t).head[1] for t in template if CALL_RE.match(t)}
-        callee_owned = {f for c in callees for f in subtasks[c].owned}
-        st = Subtask(name, tuple(params), template, tuple(flat), abstraction, owned)
-        rows = []
-        for window, end_state, binding, w in instances:
-            for it, opt in zip(window, template):
-                rows.append((st.view(it.state, binding), opt, w))
-            if end_state is not None:
-                rows.append((st.view(end_state, binding), DONE, w))
-        hidden = _choose_hidden(rows, callee_owned)
-        st = replace(st, hidden=hidden)
-        rows = [({f: v for f, v in s.items() if f not in hidden}, o, w) for s, o, w in rows]
-        diagrams[name] = learn(rows, features=sorted({f for s, _o, _w in rows for f in s}),
-                               max_parents=4 if max_parents is None else max_parents)
-        subtasks[name] = st
-        done_subtasks.append(st)
-
-    # the task's own diagram, over the rewritten demonstrations
-    top_rows = []
-    for seq, final, w in zip(seqs, finals, weights):
-        for it in seq:
-            top_rows.append((dict(it.state), it.token.text, w))
-        if final is not None:
-            top_rows.append((dict(final), DONE, w))
-    top_called = {t.head[1] for seq in seqs for it in seq for t in [it.token] if t.is_call}
-    owned_top = {f for c in top_called for f in subtasks[c].owned}
-    hidden_top = _choose_hidden(top_rows, owned_top)
-    rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
-    feats = sorted({f for s, _o, _w in rows for f in s})
-    top_parents = min(max(len(feats), 1), TOP_MAX_PARENTS) if max_parents is None else max_parents
-    diagrams[task] = learn(rows, features=feats, max_parents=top_parents)
-    whole: tuple[str, ...] = ()
-    if _unreproduced(diagrams[task], rows) > 0:
-        # a long sequential task (risotto): no few features tell every demonstrated situation
-        # apart, so the task also sees the whole state as one feature (see whole_value)
-        whole = tuple(f for f in feats if len({repr(s.get(f)) for s, _o, _w in rows}) > 1)
-        rows = [({**s, WHOLE: whole_value(s, whole)}, o, w) for s, o, w in rows]
-        diagrams[task] = learn(rows, features=[WHOLE, *feats], max_parents=top_parents)
-    used = _reachable(task, diagrams, subtasks)
-    return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
-                              {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor, whole)
-
-
 WHOLE = "whole state"
 
 
@@ -536,35 +216,3 @@ def whole_value(state: Mapping[str, Any], features: Sequence[str]) -> str:
     demonstration's choice, a state never seen is unknown (a help request), and a correction
     changes the decision in exactly the corrected situation, so a corrected run repeats."""
     return "; ".join(f"{f}={state.get(f)}" for f in features)
-
-
-def _unreproduced(d: InfluenceDiagram, rows: Sequence[tuple[dict, str, float]]) -> float:
-    """Demonstrated weight at views where the diagram's tied-best options differ from the
-    demonstrations' (the learner's reproduction constraint, checked on the result)."""
-    groups: dict[tuple, tuple[dict, dict[str, float]]] = {}
-    for s, o, w in rows:
-        key = tuple(sorted((f, repr(v)) for f, v in s.items()))
-        groups.setdefault(key, (s, defaultdict(float)))[1][o] += w
-    bad = 0.0
-    for s, opts in groups.values():
-        top = max(opts.values())
-        best = {o for o, w in opts.items() if w >= top - 1e-9}
-        dec = d.decide(s)
-        if set(dec.options) != best:
-            bad += sum(opts.values())
-    return bad
-
-
-def _reachable(task: str, diagrams: Mapping[str, InfluenceDiagram], subtasks: Mapping[str, Subtask]) -> set[str]:
-    """The task and every subtask its diagrams can call (a subtask whose every instance was
-    absorbed by a longer one is dropped, it is never called)."""
-    out, todo = {task}, [task]
-    while todo:
-        n = todo.pop()
-        for o in diagrams[n].options:
-            if CALL_RE.match(o):
-                c = tokenize(o).head[1]
-                if c in subtasks and c not in out:
-                    out.add(c)
-                    todo.append(c)
-    return out

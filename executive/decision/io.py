@@ -1,5 +1,9 @@
 """Canonical JSON, pyAgrum BIFXML, Graphviz dot and the Figure 4.2(d)-style text view.
 
+Below the diagram class: these functions read a diagram through its public accessors and
+`arguments()` turns a JSON document into the constructor's keyword arguments, so diagram.py
+can import this module without a circle (its to_json/from_json/... methods delegate here).
+
 The JSON holds the weighted counts (the sufficient statistics), not derived probabilities, so
 load → decide is identical and load → update continues where the saved diagram left off. It is
 canonical: keys sorted, no whitespace, floats in shortest round-trip form, so save/load/save is
@@ -9,11 +13,14 @@ byte-identical. Values keep their JSON type (true, 1 and "1" stay distinct).
 from __future__ import annotations
 
 import json
+from typing import Any
 from xml.sax.saxutils import escape
 
 import numpy as np
 
-from .diagram import DECISION, VALUE, InfluenceDiagram
+from executive.vocabulary import canonical_json
+
+from .data import DECISION, VALUE
 
 FORMAT = "executive.influence-diagram"
 VERSION = 1
@@ -23,7 +30,7 @@ def _flat(arr: np.ndarray) -> list[float]:
     return [float(x) for x in np.asarray(arr, dtype=float).ravel()]
 
 
-def to_dict(d: InfluenceDiagram) -> dict:
+def to_dict(d: Any) -> dict:
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -39,12 +46,12 @@ def to_dict(d: InfluenceDiagram) -> dict:
     }
 
 
-def to_json(d: InfluenceDiagram) -> str:
-    return json.dumps(to_dict(d), sort_keys=True, separators=(",", ":"), ensure_ascii=False,
-                      allow_nan=False)
+def to_json(d: Any) -> str:
+    return canonical_json(to_dict(d))
 
 
-def from_dict(obj: dict) -> InfluenceDiagram:
+def arguments(obj: dict) -> dict[str, Any]:
+    """The InfluenceDiagram constructor's keyword arguments for a JSON document (checked)."""
     if obj.get("format") != FORMAT:
         raise ValueError(f"not an influence diagram document (format {obj.get('format')!r}, expected {FORMAT!r})")
     if obj.get("version") != VERSION:
@@ -58,18 +65,20 @@ def from_dict(obj: dict) -> InfluenceDiagram:
         counts[f["name"]] = np.array(f["counts"], dtype=float).reshape(shape)
     dec = obj["decision"]
     dshape = tuple(len(domains[p]) for p in dec["parents"]) + (len(dec["options"]),)
-    return InfluenceDiagram(
+    return dict(
         features=[f["name"] for f in feats], domains=domains, options=dec["options"], parents=parents,
         counts=counts, decision_parents=dec["parents"],
         decision_counts=np.array(dec["counts"], dtype=float).reshape(dshape), prior=obj["prior"])
 
 
-def from_json(text: str) -> InfluenceDiagram:
+def loads(text: str) -> dict:
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as e:
         raise ValueError(f"influence diagram JSON is malformed: {e}") from None
-    return from_dict(obj)
+    if not isinstance(obj, dict):
+        raise ValueError(f"influence diagram JSON must be an object, got {type(obj).__name__}")
+    return obj
 
 
 def _label(v) -> str:
@@ -89,7 +98,7 @@ def _definition(name: str, given: list[str], table: np.ndarray | None) -> str:
     return f"<DEFINITION>\n\t<FOR>{escape(name)}</FOR>\n{g}{t}</DEFINITION>\n"
 
 
-def to_bifxml(d: InfluenceDiagram, informational: bool = True) -> str:
+def to_bifxml(d: Any, informational: bool = True) -> str:
     """pyAgrum's BIFXML influence diagram (`pyagrum.loadID`).
 
     `informational=True` draws the decision's parents as information arcs (the seed's picture:
@@ -114,7 +123,7 @@ def _q(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def to_dot(d: InfluenceDiagram) -> str:
+def to_dot(d: Any) -> str:
     lines = ["digraph influence_diagram {", "  rankdir=LR;"]
     for f in d.features:
         lines.append(f"  {_q(f)} [shape=ellipse];")
@@ -142,7 +151,7 @@ def _table(header: list[str], rows: list[list[str]]) -> list[str]:
     return [fmt.format(*header).rstrip()] + [fmt.format(*r).rstrip() for r in rows]
 
 
-def show(d: InfluenceDiagram) -> str:
+def show(d: Any) -> str:
     """Structure, then each table listing its non-zero entries, as in Figure 4.2(d)."""
     out = ["Structure"]
     for f in d.features:

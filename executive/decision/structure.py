@@ -20,9 +20,9 @@ from math import comb
 
 import numpy as np
 
+from .data import TIE
 from .scores import FamilyScorer
 
-TIE = 1e-9
 EXHAUSTIVE_LIMIT = 20000
 
 

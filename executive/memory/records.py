@@ -15,7 +15,7 @@ from typing import Any
 from executive.memory.errors import choose, unknown
 from executive.memory.models import Record, RecordInfo
 from executive.memory.store import Store
-from executive.vocabulary import Step
+from executive.vocabulary import Step, canonical_json
 
 RECORD_KINDS: tuple[str, ...] = ("demonstration", "execution")
 ID_PREFIX: dict[str, str] = {"demonstration": "demo", "execution": "exec"}
@@ -25,7 +25,7 @@ NOT_UNDOABLE: tuple[str, ...] = ("refused", "undone")
 
 def dumps(value: Any, what: str) -> str:
     try:
-        return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False)
+        return canonical_json(value)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{what} must be JSON-serialisable (str, int, float, bool, None, lists, dicts):"
                          f" {exc}") from exc

@@ -93,7 +93,7 @@ class ExecutionSession:
     def _on_help(self, choice: Choice, stack: list[Frame]) -> None:
         self._help_state = self._pending.state if self._pending else perceive(self.world).to_dict()
         self._help_stack = stack
-        choices = self.policy.choices(stack) if hasattr(self.policy, "choices") else []
+        choices = self.policy.choices(stack)
         data = {"reason": choice.kind, "options": list(choice.options), "diagram": choice.diagram,
                 "state": self._help_state, "choices": choices, "depth": len(stack)}
         self._event("help", data)

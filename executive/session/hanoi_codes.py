@@ -18,13 +18,14 @@ from collections.abc import Mapping, Sequence
 from itertools import product
 from typing import Any
 
+from executive.vocabulary import DONE
+
 DISKS: tuple[str, ...] = ("red disk", "green disk", "blue disk")  # code order, largest first
 SIZE = {"red disk": 3, "green disk": 2, "blue disk": 1}
 PEGS: dict[str, str] = {"L": "left peg", "M": "middle peg", "R": "right peg"}
 PEG_CODE = {v: k for k, v in PEGS.items()}
 START = "LLL"
 GOAL = "RRR"
-DONE = "done"
 
 OPTIMAL_PATH: tuple[str, ...] = ("LLL", "LLR", "LMR", "LMM", "RMM", "RML", "RRL", "RRR")
 #: Figure 6.4's two deviations through LLM

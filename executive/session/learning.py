@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from executive.decision import HierarchicalPolicy, learn_policy
-from executive.decision.policy import Frame, policy_from_json
+from executive.decision import HierarchicalPolicy, InfluenceDiagram, Policy, SubtaskMatcher, learn, learn_policy
+from executive.decision import policy_from_json
+from executive.decision.policy import Frame
 from executive.memory import Library
 
 
@@ -86,7 +87,7 @@ def frames_to_json(stack: list[Frame]) -> list[dict]:
     return [{"diagram": f.diagram, "binding": [list(b) for b in f.binding], "call": f.call} for f in stack]
 
 
-def _replay(policy: HierarchicalPolicy, fixes: list[dict]) -> int:
+def _replay(policy: Policy, fixes: list[dict]) -> int:
     applied = 0
     for fix in fixes:
         stack = frames_from_json(fix.get("stack")) or [policy.root()]
@@ -100,7 +101,7 @@ def _replay(policy: HierarchicalPolicy, fixes: list[dict]) -> int:
     return applied
 
 
-def task_policies(library: Library, *, exclude: str | None = None) -> list[HierarchicalPolicy]:
+def task_policies(library: Library, *, exclude: str | None = None) -> list[Policy]:
     """The shared hierarchical policy of every task in the library (but `exclude`)."""
     out = []
     for name in library.diagram_names(kind="task"):
@@ -110,12 +111,11 @@ def task_policies(library: Library, *, exclude: str | None = None) -> list[Hiera
             policy = load_policy(library, name)
         except (NothingToLearn, ValueError):
             continue
-        if isinstance(policy, HierarchicalPolicy):
-            out.append(policy)
+        out.append(policy)
     return out
 
 
-def other_subtasks(library: Library, task: str) -> list[HierarchicalPolicy]:
+def other_subtasks(library: Library, task: str) -> list[Policy]:
     """Policies of other tasks, whose subtasks a new task may reuse (life-long learning)."""
     return [p for p in task_policies(library, exclude=task) if p.subtasks]
 
@@ -126,8 +126,6 @@ def subtask_library(library: Library):
     What a teaching session offers (seed 5.6) and runs when the instructor selects one. None, None
     when nothing has been learned yet.
     """
-    from executive.decision import InfluenceDiagram, SubtaskMatcher, learn
-
     known: dict = {}
     for policy in task_policies(library):
         for sub, pair in policy.library().items():
@@ -145,8 +143,6 @@ def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None
     try:
         previous = load_policy(library, task)
     except NothingToLearn:
-        return
-    if not isinstance(previous, HierarchicalPolicy):
         return
     names = {tuple(st.flat): name for name, st in previous.subtasks.items()}
     for name, st in list(policy.subtasks.items()):
@@ -197,6 +193,6 @@ def saver(library: Library, task: str, policy, instructor: str | None = None, so
     """A callback that stores every on-line update as a new version of the task's policy."""
     def save(_name: str, _diagram) -> None:
         library.save_diagram(task, policy.to_json(), instructor=instructor,
-                             meta={"format": "hierarchical" if isinstance(policy, HierarchicalPolicy) else "flat",
+                             meta={"format": policy.kind,
                                    "source": source})
     return save

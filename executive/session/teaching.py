@@ -12,13 +12,13 @@ import time
 from dataclasses import dataclass
 
 from executive.bt.tree import Runner
+from executive.decision.policy import Action, Frame, Policy, resolve
 from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
-from executive.language import _CALL_RE as CALL_RE
 from executive.language import LanguageError, parse
 from executive.memory import Library
 from executive.skills.run import SkillRun
-from executive.vocabulary import Instruction, Step
+from executive.vocabulary import CALL_RE, Instruction, Step
 
 
 @dataclass
@@ -64,8 +64,8 @@ class _Running:
 class _Selected:
     """A known subtask the instructor selected: its diagram decides until its `done`."""
 
-    policy: object
-    stack: list
+    policy: Policy
+    stack: list[Frame]
     call: str
 
 
@@ -241,31 +241,25 @@ class TeachingSession:
         sel = self._selected
         assert sel is not None
         state = perceive(self.world)
-        for _ in range(16):
-            choice = sel.policy.decide(state, sel.stack)
-            if choice.kind != "choice":
-                self._selected = None
-                return CommandResult(sel.call, "failed", f"{sel.call} does not know what to do here ({choice.kind});"
-                                     " continue with instructions")
-            if choice.action == "call":
-                sel.stack.append(sel.policy.frame_for_call(choice.text, sel.stack))
-                continue
-            if choice.action in ("return", "finish"):
-                sel.stack.pop()
-                if len(sel.stack) <= 1:
-                    self._selected = None
-                    if self.matcher is not None:
-                        self.matcher.reset()
-                    return CommandResult(sel.call, "success")
-                continue
-            instruction = parse(choice.text, self.world.scenario.lexicon())
-            result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
-            if result.status == "refused":
-                self._selected = None
-                return CommandResult(sel.call, "failed", f"{sel.call}: {result.reason}")
-            return CommandResult(sel.call, "running", None, None, instruction)
-        self._selected = None
-        return CommandResult(sel.call, "failed", f"{sel.call} nests too deep")
+        # the selected call's own frames only: its `done` at the bottom ends the selection
+        frames = sel.stack[1:]
+        choice = resolve(sel.policy, state, frames)
+        sel.stack[1:] = frames
+        if not choice.chosen:
+            self._selected = None
+            return CommandResult(sel.call, "failed", f"{sel.call} does not know what to do here ({choice.kind});"
+                                 " continue with instructions")
+        if choice.action in (Action.RETURN, Action.FINISH):
+            self._selected = None
+            if self.matcher is not None:
+                self.matcher.reset()
+            return CommandResult(sel.call, "success")
+        instruction = parse(choice.text, self.world.scenario.lexicon())
+        result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
+        if result.status == "refused":
+            self._selected = None
+            return CommandResult(sel.call, "failed", f"{sel.call}: {result.reason}")
+        return CommandResult(sel.call, "running", None, None, instruction)
 
     def _continue_selected(self, result: CommandResult) -> CommandResult:
         sel = self._selected
