@@ -8,6 +8,7 @@ Values keep their Python type (True, 1 and "1" are different values): domains ar
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Union
@@ -80,36 +81,53 @@ def split_row(row: Sequence[Any]) -> tuple[Mapping[str, Any], str, float]:
 
 
 def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None) -> Encoded:
-    """Domains are the values seen in the data, in canonical order; options likewise (sorted)."""
+    """Domains are the values seen in the data, in canonical order; options likewise (sorted).
+
+    Column by column: each cell is numbered by first appearance of its (type, value) in one
+    dictionary pass, then the numbers are mapped to the canonical order with one array lookup,
+    so encoding costs one dictionary operation per cell.
+    """
     parsed = [split_row(r) for r in rows]
     if not parsed:
         raise ValueError("cannot learn from no rows: give at least one (state, option)")
+    states = [st for st, _, _ in parsed]
+    chosen = features is not None
     if features is None:
         names: set[str] = set()
-        for state, _, _ in parsed:
-            names.update(k for k, v in state.items() if v is not None)
+        for state in states:
+            names.update(state)
         features = sorted(names)
     features = tuple(features)
     if len(set(features)) != len(features):
         raise ValueError("features must be distinct")
-    seen: list[dict[tuple, Value]] = [dict() for _ in features]
-    for state, _, _ in parsed:
-        for i, f in enumerate(features):
-            v = state.get(f)
+    X = np.full((len(parsed), len(features) + 1), -1, dtype=np.int64)
+    domains = []
+    for i, f in enumerate(features):
+        col = list(map(operator.methodcaller("get", f), states))
+        kinds = set(map(type, col))
+        if bool in kinds and int in kinds:
+            # True == 1 as dictionary keys: number (type, value) pairs instead
+            keys = [(v.__class__, v) for v in col]
+        else:
+            keys = col
+        first = dict.fromkeys(keys)
+        values = [k[1] if keys is not col else k for k in first]
+        for v in values:
             if v is not None:
                 check_value(f, v)
-                seen[i].setdefault(value_key(v), v)
-    domains = tuple(tuple(sorted(s.values(), key=sort_key)) for s in seen)
+        dom = sorted((v for v in values if v is not None), key=sort_key)
+        pos = {value_key(v): j for j, v in enumerate(dom)}
+        code = {k: (-1 if v is None else pos[value_key(v)]) for k, v in zip(first, values)}
+        X[:, i] = np.fromiter(map(code.__getitem__, keys), dtype=np.int64, count=len(keys))
+        domains.append(tuple(dom))
+    if not chosen and any(not d for d in domains):
+        # a feature that is only ever None (missing) is no feature of the data
+        keep = [i for i, d in enumerate(domains) if d] + [len(features)]
+        X = X[:, keep]
+        features = tuple(features[i] for i in keep[:-1])
+        domains = [domains[i] for i in keep[:-1]]
     options = tuple(sorted({o for _, o, _ in parsed}))
-    index = [{value_key(v): j for j, v in enumerate(d)} for d in domains]
     opt_index = {o: j for j, o in enumerate(options)}
-    X = np.full((len(parsed), len(features) + 1), -1, dtype=np.int64)
-    w = np.empty(len(parsed))
-    for r, (state, option, weight) in enumerate(parsed):
-        for i, f in enumerate(features):
-            v = state.get(f)
-            if v is not None:
-                X[r, i] = index[i][value_key(v)]
-        X[r, -1] = opt_index[option]
-        w[r] = weight
-    return Encoded(features, domains, options, X, w)
+    X[:, -1] = [opt_index[o] for _, o, _ in parsed]
+    w = np.fromiter((wt for _, _, wt in parsed), dtype=float, count=len(parsed))
+    return Encoded(features, tuple(domains), options, X, w)

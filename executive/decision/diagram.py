@@ -225,9 +225,6 @@ class InfluenceDiagram:
         eu = np.tensordot(post, util, axes=(list(range(post.ndim)), list(range(post.ndim))))
         return self._make(self._decision_from_row(np.asarray(eu, dtype=float)))
 
-    def expected_utilities(self, state: Mapping[str, Any]) -> dict[str, float]:
-        return self.decide(state).utilities
-
     # -- sampling and update (Algorithm 4.1) -----------------------------------------------
     def _topological(self) -> list[str]:
         g = nx.DiGraph()

@@ -21,7 +21,7 @@ from .structure import Reproduction, decision_parents, hill_climb, total_score
 STRUCTURAL_EM_ROUNDS = 8
 
 
-def _search(enc: Encoded, X: np.ndarray, w: np.ndarray, repro: Reproduction, *, max_parents: int,
+def _search(enc: Encoded, X: np.ndarray, w: np.ndarray, repro: Reproduction | None, *, max_parents: int,
             score: str, prior: float, reproduce: bool, order: Sequence[int] | None):
     sizes = enc.sizes
     nf = len(enc.features)
@@ -74,7 +74,7 @@ def learn(rows: Sequence[tuple], *, features: Sequence[str] | None = None, max_p
         if unknown or set(order) != set(enc.features):
             raise ValueError(f"order must list every feature exactly once; unknown {unknown}")
         ord_idx = [pos[f] for f in order]
-    repro = Reproduction(enc.X, enc.w, enc.sizes)
+    repro = Reproduction(enc.X, enc.w, enc.sizes) if reproduce else None
     kw = dict(max_parents=max_parents, score=score, prior=prior, reproduce=reproduce, order=ord_idx)
     if not enc.has_missing:
         structure, _ = _search(enc, enc.X, enc.w, repro, **kw)

@@ -132,11 +132,12 @@ def _choose_hidden(rows: Sequence[tuple[dict, str, float]], owned: set[str]) -> 
 
 def _owned(abstraction, instances) -> tuple[str, ...]:
     """Context features the instances change and always leave with one relative value."""
+    views = [[abstraction.relative(s, binding) for s in states] for states, binding in instances]
     out = []
     for f in abstraction.context:
         changed, ends = False, set()
-        for states, binding in instances:
-            vals = [abstraction.relative(s, binding).get(f) for s in states]
+        for rel in views:
+            vals = [r.get(f) for r in rel]
             changed = changed or len(set(map(repr, vals))) > 1
             ends.add(repr(vals[-1]))
         if changed and len(ends) == 1:

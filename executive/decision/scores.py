@@ -28,19 +28,24 @@ def family_counts(X: np.ndarray, w: np.ndarray, sizes: np.ndarray, child: int,
 
 
 def log_likelihood(counts: np.ndarray) -> float:
-    nj = counts.sum(axis=1, keepdims=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        terms = np.where(counts > 0, counts * np.log(counts / np.where(nj > 0, nj, 1.0)), 0.0)
-    return float(terms.sum())
+    """Σ N_jk log(N_jk / N_j) over the rows given (only non-zero cells contribute)."""
+    nj = counts.sum(axis=1)
+    c = counts[counts > 0]
+    n = nj[nj > 0]
+    return float((c * np.log(c)).sum() - (n * np.log(n)).sum())
 
 
-def bic(counts: np.ndarray, n: float) -> float:
-    q, r = counts.shape
-    return log_likelihood(counts) - 0.5 * np.log(n) * (r - 1) * q
+def bic(counts: np.ndarray, n: float, q: float | None = None) -> float:
+    """BIC of a family; `q` = all parent configurations (default: the rows of `counts`)."""
+    rows, r = counts.shape
+    return log_likelihood(counts) - 0.5 * np.log(n) * (r - 1) * (rows if q is None else q)
 
 
-def bdeu(counts: np.ndarray, ess: float) -> float:
-    q, r = counts.shape
+def bdeu(counts: np.ndarray, ess: float, q: float | None = None) -> float:
+    """BDeu of a family; rows of `counts` may be the observed configurations only (an unobserved
+    one contributes exactly zero), `q` is then the number of all of them."""
+    rows, r = counts.shape
+    q = rows if q is None else q
     a_j = ess / q
     a_jk = ess / (q * r)
     nj = counts.sum(axis=1)
@@ -48,32 +53,164 @@ def bdeu(counts: np.ndarray, ess: float) -> float:
                  + (gammaln(a_jk + counts) - gammaln(a_jk)).sum())
 
 
-def local_score(kind: str, counts: np.ndarray, n: float, prior: float) -> float:
+def local_score(kind: str, counts: np.ndarray, n: float, prior: float, q: float | None = None) -> float:
     if kind == "bic":
-        return bic(counts, n)
+        return bic(counts, n, q)
     if kind == "bdeu":
         if prior <= 0:
             raise ValueError("BDeu needs a positive equivalent sample size (prior)")
-        return bdeu(counts, prior)
+        return bdeu(counts, prior, q)
     raise ValueError(f"unknown score {kind!r}: use 'bic' or 'bdeu'")
 
 
+def distinct_rows(X: np.ndarray, w: np.ndarray, sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Equal rows merged, their weights summed: every count is a weighted sum over rows, so
+    scores are unchanged, and demonstrations repeat states a lot (2,000 sampled rows of ten
+    variables hold ~700 distinct ones; twelve risotto instructors share most of their states)."""
+    if len(X) < 2:
+        return X, w
+    radix = [int(s) for s in sizes]
+    if float(np.prod([float(r) for r in radix])) < 2.0 ** 62 and (X >= 0).all():
+        code = np.zeros(len(X), dtype=np.int64)
+        for i, r in enumerate(radix):
+            code = code * r + X[:, i]
+        _, first, inv = np.unique(code, return_index=True, return_inverse=True)
+    else:
+        _, first, inv = np.unique(X, axis=0, return_index=True, return_inverse=True)
+    inv = inv.reshape(-1)
+    if len(first) == len(X):
+        return X, w
+    return X[first], np.bincount(inv, weights=w, minlength=len(first))
+
+
+def _refine(inv: np.ndarray, ng: int, col: np.ndarray, size: int, dense: int) -> tuple[np.ndarray, int]:
+    """Groups split further by one more column. Numbers stay a plain mixed-radix code while
+    there are at most `dense` of them (no renumbering needed), and are renumbered densely (only
+    the configurations that occur) beyond that, so they never outgrow the data."""
+    code = inv * size + col
+    n = ng * size
+    if n <= dense:
+        return code, n
+    present = np.zeros(n, dtype=bool)
+    present[code] = True
+    remap = np.cumsum(present) - 1
+    return remap[code], int(remap[-1]) + 1
+
+
 class FamilyScorer:
-    """Caches local scores by (child, parent set) so hill climbing rescoring stays cheap."""
+    """Local scores from sparse sufficient statistics, cached across the whole search.
+
+    Counts are taken over the parent configurations that occur in the data only: the rows are
+    grouped by their parent configuration (`groups`, cached per parent set and shared by every
+    child, built from the group of the set minus its last parent), so a family of eight parents
+    with large domains costs what its few hundred observed configurations cost, never the
+    product of the domain sizes. The penalty still counts all q configurations (pyAgrum's and
+    the textbook's convention), which the sparse rows give exactly: unobserved ones add nothing
+    to the likelihood. Scores are cached by (child, parent set) for the scorer's lifetime, so
+    hill climbing, the decision's parent search and structural EM's rounds on the same data
+    never recount a family.
+    """
 
     def __init__(self, X: np.ndarray, w: np.ndarray, sizes: np.ndarray, kind: str = "bic",
                  prior: float = 1.0) -> None:
+        if kind not in ("bic", "bdeu"):
+            raise ValueError(f"unknown score {kind!r}: use 'bic' or 'bdeu'")
+        if kind == "bdeu" and prior <= 0:
+            raise ValueError("BDeu needs a positive equivalent sample size (prior)")
+        X, w = distinct_rows(X, w, sizes)
         self.X, self.w, self.sizes, self.kind, self.prior = X, w, sizes, kind, prior
         self.n = float(w.sum())
+        self._logn = float(np.log(self.n)) if self.n > 0 else 0.0
+        self._cols = [np.ascontiguousarray(X[:, i]) for i in range(X.shape[1])]
+        self._sizes = [int(x) for x in sizes]
         self._cache: dict[tuple[int, tuple[int, ...]], float] = {}
+        self._groups: dict[tuple[int, ...], tuple[np.ndarray, int]] = {(): (np.zeros(len(X), dtype=np.int64), 1)}
+        self._terms: dict[tuple[int, ...], float] = {}
+        self._dense = max(4 * len(X), 64)
 
     def counts(self, child: int, parents: Sequence[int]) -> np.ndarray:
+        """Dense (q, r) counts over every parent configuration (for building tables)."""
         return family_counts(self.X, self.w, self.sizes, child, sorted(parents))
+
+    def groups(self, parents: tuple[int, ...]) -> tuple[np.ndarray, int]:
+        """(group of each row, number of groups) for a sorted parent set: rows with equal parent
+        values share a group; groups are numbered densely, so arrays stay as small as the data."""
+        g = self._groups.get(parents)
+        if g is None:
+            inv, nq = self.groups(parents[:-1])
+            p = parents[-1]
+            g = _refine(inv, nq, self._cols[p], self._sizes[p], self._dense)
+            self._groups[parents] = g
+        return g
+
+    def _group_term(self, parents: tuple[int, ...]) -> float:
+        """Σ_j N_j log N_j over the parent set's configurations: the part of every child's
+        log-likelihood that depends on the parents only, computed once per parent set."""
+        t = self._terms.get(parents)
+        if t is None:
+            inv, nq = self.groups(parents)
+            nj = np.bincount(inv, weights=self.w, minlength=nq)
+            nj = nj[nj > 0]
+            t = float((nj * np.log(nj)).sum())
+            self._terms[parents] = t
+        return t
+
+    def sparse_counts(self, child: int, parents: Sequence[int]) -> np.ndarray:
+        """Weighted counts (observed parent configurations × child value)."""
+        inv, nq = self.groups(tuple(sorted(parents)))
+        r = self._sizes[child]
+        return np.bincount(inv * r + self._cols[child], weights=self.w, minlength=nq * r).reshape(nq, r)
 
     def __call__(self, child: int, parents: Sequence[int]) -> float:
         key = (child, tuple(sorted(parents)))
         s = self._cache.get(key)
         if s is None:
-            s = local_score(self.kind, self.counts(child, key[1]), self.n, self.prior)
+            ps = key[1]
+            q = 1.0
+            for p in ps:
+                q *= self._sizes[p]
+            if self.kind == "bic":
+                inv, nq = self.groups(ps)
+                r = self._sizes[child]
+                c = np.bincount(inv * r + self._cols[child], weights=self.w, minlength=nq * r)
+                c = c[c > 0]
+                ll = float((c * np.log(c)).sum()) - self._group_term(ps)
+                s = ll - 0.5 * self._logn * (r - 1) * q
+            else:
+                s = bdeu(self.sparse_counts(child, ps), self.prior, q)
             self._cache[key] = s
         return s
+
+    def prefill(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> None:
+        """Score child | parents ∪ {c} for every candidate c at once (BIC): one bincount over
+        every candidate's refined groups side by side, instead of a handful of array calls per
+        family. The search then finds them in the cache; results equal __call__'s."""
+        if self.kind != "bic":
+            return
+        base = tuple(sorted(parents))
+        todo = [c for c in candidates if c not in base and (child, tuple(sorted(base + (c,)))) not in self._cache]
+        if len(todo) < 2:
+            return
+        inv, nq = self.groups(base)
+        r = self._sizes[child]
+        n = len(inv)
+        spans = np.array([nq * self._sizes[c] for c in todo], dtype=np.int64)
+        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
+        codes = np.concatenate([inv * self._sizes[c] + self._cols[c] for c in todo]) + np.repeat(offsets, n)
+        w = np.tile(self.w, len(todo))
+        total = int(spans.sum())
+        nj = np.bincount(codes, weights=w, minlength=total)
+        fam = np.bincount(codes * r + np.tile(self._cols[child], len(todo)), weights=w, minlength=total * r)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
+            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
+        lj = np.add.reduceat(tj, offsets)
+        lf = np.add.reduceat(tf, offsets * r)
+        q0 = 1.0
+        for p in base:
+            q0 *= self._sizes[p]
+        for k, c in enumerate(todo):
+            q = q0 * self._sizes[c]
+            self._cache[(child, tuple(sorted(base + (c,))))] = \
+                float(lf[k] - lj[k]) - 0.5 * self._logn * (r - 1) * q
+

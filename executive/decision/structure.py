@@ -21,7 +21,7 @@ from math import comb
 import numpy as np
 
 from .data import TIE
-from .scores import FamilyScorer
+from .scores import FamilyScorer, _refine
 
 EXHAUSTIVE_LIMIT = 20000
 
@@ -31,15 +31,12 @@ def _better(d: float, best: float) -> bool:
     return d > best + TIE * max(1.0, abs(best))
 
 
-def _ancestors(parents: list[set[int]], node: int) -> set[int]:
-    seen: set[int] = set()
-    stack = list(parents[node])
-    while stack:
-        p = stack.pop()
-        if p not in seen:
-            seen.add(p)
-            stack.extend(parents[p])
-    return seen
+def _closure(A: np.ndarray) -> np.ndarray:
+    """R[a, b]: a reaches b along arcs (Warshall on a boolean matrix)."""
+    R = A.copy()
+    for k in range(len(R)):
+        R |= R[:, k:k + 1] & R[k:k + 1, :]
+    return R
 
 
 def hill_climb(scorer: FamilyScorer, nodes: Sequence[int], *, max_parents: int,
@@ -48,53 +45,75 @@ def hill_climb(scorer: FamilyScorer, nodes: Sequence[int], *, max_parents: int,
 
     `order`, when given, is the declared temporal order: an arc may only go from an earlier
     node to a later one (reversals that break it are not tried).
+
+    Operations are enumerated as pairs (i, j) in node order, and for each pair: delete i → j,
+    reverse it, or add it. A move changes at most two families, so the score changes live in one
+    matrix D[i, j] = score(j's parents with i toggled) − score(j's parents) whose column j is
+    recomputed only when j's family changed (the scorer caches every family it ever scored);
+    validity (bound, order, acyclicity through the reachability matrix) is a few boolean
+    matrix operations per step. That is what keeps a 50-feature search in milliseconds.
     """
     nodes = list(nodes)
-    rank = {n: i for i, n in enumerate(order)} if order is not None else None
-    parents: list[set[int]] = [set() for _ in range(max(nodes) + 1 if nodes else 0)]
-    local = {n: scorer(n, ()) for n in nodes}
+    n = len(nodes)
+    if n == 0:
+        return {}
+    parents: list[set[int]] = [set() for _ in range(n)]  # positions
+    local = np.array([scorer(v, ()) for v in nodes])
+    if order is None:
+        AL = ~np.eye(n, dtype=bool)
+    else:
+        rank = {v: k for k, v in enumerate(order)}
+        r = np.array([rank[v] for v in nodes])
+        AL = r[:, None] < r[None, :]
+    A = np.zeros((n, n), dtype=bool)
+    D = np.full((n, n), -np.inf)
 
-    def allowed(a: int, b: int) -> bool:
-        return rank is None or rank[a] < rank[b]
+    def family(j: int) -> tuple[int, ...]:
+        return tuple(sorted(nodes[p] for p in parents[j]))
 
+    def column(j: int) -> None:
+        pj = parents[j]
+        scorer.prefill(nodes[j], [nodes[p] for p in pj], [nodes[i] for i in range(n) if i != j and i not in pj])
+        for i in range(n):
+            if i != j:
+                D[i, j] = scorer(nodes[j], tuple(sorted(nodes[p] for p in pj ^ {i}))) - local[j]
+
+    for j in range(n):
+        column(j)
+    tol_of = lambda v: TIE * max(1.0, abs(v))  # noqa: E731
     for _ in range(max_iter):
-        best_delta, best_op = TIE, None
-        for i in nodes:
-            for j in nodes:
-                if i == j:
-                    continue
-                pj = parents[j]
-                if i in pj:
-                    d = scorer(j, pj - {i}) - local[j]
-                    if _better(d, best_delta):
-                        best_delta, best_op = d, ("del", i, j)
-                    if allowed(j, i) and len(parents[i]) < max_parents:
-                        parents[j].discard(i)
-                        cyc = i in _ancestors(parents, j)
-                        parents[j].add(i)
-                        if not cyc:
-                            d = (scorer(j, pj - {i}) - local[j]) + (scorer(i, parents[i] | {j}) - local[i])
-                            if _better(d, best_delta):
-                                best_delta, best_op = d, ("rev", i, j)
-                elif allowed(i, j) and len(pj) < max_parents and j not in parents[i]:
-                    if j in _ancestors(parents, i):
-                        continue
-                    d = scorer(j, pj | {i}) - local[j]
-                    if _better(d, best_delta):
-                        best_delta, best_op = d, ("add", i, j)
-        if best_op is None:
+        R = _closure(A)
+        npar = A.sum(axis=0)
+        room = npar < max_parents
+        others = (R.astype(np.int64) @ A.astype(np.int64)) > 0  # i reaches j through another parent of j
+        V = np.full((n, n, 3), -np.inf)
+        V[:, :, 0] = np.where(A, D, -np.inf)
+        rev_ok = A & AL.T & room[:, None] & ~others
+        V[:, :, 1] = np.where(rev_ok, D + D.T, -np.inf)
+        add_ok = ~A & ~A.T & AL & room[None, :] & ~R.T
+        V[:, :, 2] = np.where(add_ok, D, -np.inf)
+        flat = V.ravel()
+        m = float(flat.max())
+        if not m > TIE + tol_of(TIE):
             break
-        op, i, j = best_op
-        if op == "add":
-            parents[j].add(i)
-        elif op == "del":
+        k = int(np.argmax(flat >= m - tol_of(m)))
+        i, rest = divmod(k, n * 3)
+        j, op = divmod(rest, 3)
+        if op == 0:
             parents[j].discard(i)
+            A[i, j] = False
+        elif op == 2:
+            parents[j].add(i)
+            A[i, j] = True
         else:
             parents[j].discard(i)
             parents[i].add(j)
-            local[i] = scorer(i, parents[i])
-        local[j] = scorer(j, parents[j])
-    return {n: tuple(sorted(parents[n])) for n in nodes}
+            A[i, j], A[j, i] = False, True
+            local[i] = scorer(nodes[i], family(i))
+            column(i)
+        local[j] = scorer(nodes[j], family(j))
+        column(j)
+    return {nodes[j]: family(j) for j in range(n)}
 
 
 def total_score(scorer: FamilyScorer, structure: dict[int, Sequence[int]]) -> float:
@@ -102,7 +121,13 @@ def total_score(scorer: FamilyScorer, structure: dict[int, Sequence[int]]) -> fl
 
 
 class Reproduction:
-    """The demonstrated states (complete rows only) and the tied-best options at each."""
+    """The demonstrated states (complete rows only) and the tied-best options at each.
+
+    `inconsistency(parents)` groups the distinct demonstrated states by their values on the
+    parent set (dense group numbers, built from the group of the set minus its last parent and
+    cached, as FamilyScorer does for rows), so the decision's parent search costs a few array
+    operations per candidate set.
+    """
 
     def __init__(self, X: np.ndarray, w: np.ndarray, sizes: np.ndarray) -> None:
         complete = (X[:, :-1] >= 0).all(axis=1)
@@ -115,24 +140,42 @@ class Reproduction:
         else:
             self.states, inv = np.unique(Xc[:, :-1], axis=0, return_inverse=True)
             inv = inv.reshape(-1)
-            self.counts = np.zeros((len(self.states), k))
-            np.add.at(self.counts, (inv, Xc[:, -1]), wc)
+            self.counts = np.bincount(inv * k + Xc[:, -1], weights=wc,
+                                      minlength=len(self.states) * k).reshape(len(self.states), k)
         self.weight = self.counts.sum(axis=1)
         self.best = _best_mask(self.counts)
+        self._k = k
+        self._flat = self.counts.ravel()
+        self._groups: dict[tuple[int, ...], tuple[np.ndarray, int]] = {
+            (): (np.zeros(len(self.states), dtype=np.int64), 1)}
+        self._cache: dict[tuple[int, ...], float] = {}
+        self._cols = [np.ascontiguousarray(self.states[:, i]) for i in range(self.states.shape[1])]
+
+    def _group(self, parents: tuple[int, ...]) -> tuple[np.ndarray, int]:
+        g = self._groups.get(parents)
+        if g is None:
+            inv, ng = self._group(parents[:-1])
+            p = parents[-1]
+            g = _refine(inv, ng, self._cols[p], int(self.sizes[p]), max(4 * len(self.states), 64))
+            self._groups[parents] = g
+        return g
 
     def inconsistency(self, parents: Sequence[int]) -> float:
         """Demonstration weight at states whose decision this parent set would change."""
         if len(self.states) == 0:
             return 0.0
-        code = np.zeros(len(self.states), dtype=np.int64)
-        for p in parents:
-            code = code * int(self.sizes[p]) + self.states[:, p]
-        _, inv = np.unique(code, return_inverse=True)
-        inv = inv.reshape(-1)
-        grouped = np.zeros((int(inv.max()) + 1, self.counts.shape[1]))
-        np.add.at(grouped, inv, self.counts)
+        key = tuple(sorted(parents))
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        inv, ng = self._group(key)
+        k = self._k
+        idx = (inv[:, None] * k + np.arange(k)[None, :]).ravel()
+        grouped = np.bincount(idx, weights=self._flat, minlength=ng * k).reshape(ng, k)
         differs = (_best_mask(grouped)[inv] != self.best).any(axis=1)
-        return float(self.weight[differs].sum())
+        bad = float(self.weight[differs].sum())
+        self._cache[key] = bad
+        return bad
 
 
 def _best_mask(counts: np.ndarray) -> np.ndarray:
@@ -161,6 +204,11 @@ def decision_parents(scorer: FamilyScorer, features: Sequence[int], decision: in
 
     n_sets = sum(comb(len(features), i) for i in range(k + 1))
     if n_sets <= EXHAUSTIVE_LIMIT:
+        # every family of the enumeration, scored in batches (one per prefix), before it runs
+        for size in range(k):
+            for ps in combinations(features, size):
+                later = features[features.index(ps[-1]) + 1:] if ps else features
+                scorer.prefill(decision, ps, later)
         best, best_key = (), key(())
         for size in range(1, k + 1):
             for ps in combinations(features, size):
