@@ -22,11 +22,13 @@ STRUCTURAL_EM_ROUNDS = 8
 
 
 def _search(enc: Encoded, X: np.ndarray, w: np.ndarray, repro: Reproduction | None, *, max_parents: int,
-            score: str, prior: float, reproduce: bool, order: Sequence[int] | None):
+            score: str, prior: float, reproduce: bool, order: Sequence[int] | None,
+            chance: Mapping[int, tuple[int, ...]] | None = None):
     sizes = enc.sizes
     nf = len(enc.features)
     scorer = FamilyScorer(X, w, sizes, score, prior)
-    chance = hill_climb(scorer, range(nf), max_parents=max_parents, order=order) if nf else {}
+    if chance is None:
+        chance = hill_climb(scorer, range(nf), max_parents=max_parents, order=order) if nf else {}
     dpar = decision_parents(scorer, range(nf), nf, max_parents=max_parents, reproduce=reproduce, repro=repro)
     structure = dict(chance)
     structure[nf] = dpar
@@ -55,18 +57,29 @@ def _build(enc: Encoded, structure: Mapping[int, Sequence[int]], X: np.ndarray, 
 
 def learn(rows: Sequence[tuple], *, features: Sequence[str] | None = None, max_parents: int = 4,
           score: str = "bic", prior: float = 1.0, seed: int = 0, reproduce: bool = True,
-          order: Sequence[str] | None = None) -> InfluenceDiagram:
+          order: Sequence[str] | None = None,
+          chance_parents: Mapping[str, Sequence[str]] | None = None) -> InfluenceDiagram:
     """Learn a diagram from (state, option) or (state, option, weight) rows.
 
     A feature value that is None or absent is missing (EM). `reproduce=False` gives plain
     score-based search (used to compare with other learners); `order` is a declared temporal
     order of features (arcs only from earlier to later). `seed` is accepted for API stability:
     the search is deterministic (ties go to the earlier feature in `features` order).
+    `chance_parents` fixes the arcs among the features (only the decision's parents are
+    searched): how features depend on each other is the world's, not an instructor's, so a
+    policy reweighted for one instructor reuses the shared policy's feature graph.
     """
     del seed
     if max_parents < 0:
         raise ValueError("max_parents must be >= 0")
     enc = encode(rows, features)
+    chance = None
+    if chance_parents is not None:
+        pos = {f: i for i, f in enumerate(enc.features)}
+        try:
+            chance = {pos[f]: tuple(sorted(pos[p] for p in chance_parents.get(f, ()))) for f in enc.features}
+        except KeyError as e:
+            raise ValueError(f"chance_parents names {e.args[0]!r}, which is not a feature") from None
     ord_idx = None
     if order is not None:
         pos = {f: i for i, f in enumerate(enc.features)}
@@ -75,7 +88,7 @@ def learn(rows: Sequence[tuple], *, features: Sequence[str] | None = None, max_p
             raise ValueError(f"order must list every feature exactly once; unknown {unknown}")
         ord_idx = [pos[f] for f in order]
     repro = Reproduction(enc.X, enc.w, enc.sizes) if reproduce else None
-    kw = dict(max_parents=max_parents, score=score, prior=prior, reproduce=reproduce, order=ord_idx)
+    kw = dict(max_parents=max_parents, score=score, prior=prior, reproduce=reproduce, order=ord_idx, chance=chance)
     if not enc.has_missing:
         structure, _ = _search(enc, enc.X, enc.w, repro, **kw)
         return _build(enc, structure, enc.X, enc.w, prior)
@@ -126,3 +139,4 @@ def structure_score(rows: Sequence[tuple], parents: Mapping[str, Sequence[str]],
         structure[nf] = [pos[p] for p in decision_parents]
     scorer = FamilyScorer(enc.X, enc.w, enc.sizes, score, prior)
     return total_score(scorer, structure)
+

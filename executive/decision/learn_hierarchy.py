@@ -31,18 +31,22 @@ from __future__ import annotations
 
 from __future__ import annotations
 
-from collections import defaultdict
+from collections import OrderedDict, defaultdict
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
-from executive.vocabulary import CALL_RE, DONE
+import numpy as np
+
+from executive.vocabulary import CALL_RE, DONE, canonical_json
 
 from .abstraction import Token, build_abstraction, substitute, tokenize, unify
 from .demonstration import Demonstration, as_demonstrations
 from .diagram import InfluenceDiagram
 from .hierarchy import WHOLE, HierarchicalPolicy, whole_value
 from .identification import find_in_tokens
+from .data import encode
+from .scores import refine_groups
 from .learn import learn
 from .naming import generate_name
 from .policy import Policy
@@ -109,22 +113,37 @@ def _rewrite(items: list[_Item], template: Sequence[Token], st: Subtask, on_inst
     return out
 
 
-def _conflicts(rows: Sequence[tuple[dict, str, float]], hidden: set[str]) -> float:
-    """Demonstrated weight a view without `hidden` cannot reproduce: in each group of equal views,
-    everything but the most demonstrated option (a majority rule's errors; a tie counts too)."""
-    groups: dict[tuple, dict[str, float]] = defaultdict(lambda: defaultdict(float))
-    for s, o, w in rows:
-        key = tuple(sorted(((f, repr(v)) for f, v in s.items() if f not in hidden)))
-        groups[key][o] += w
-    return sum(sum(opts.values()) - max(opts.values()) for opts in groups.values())
+class _Conflicts:
+    """Demonstrated weight a view without `hidden` cannot reproduce: in each group of equal
+    views, everything but the most demonstrated option (a majority rule's errors; a tie counts
+    too). The rows are encoded once; each hidden set is then one grouping of code columns."""
+
+    def __init__(self, rows: Sequence[tuple[dict, str, float]]) -> None:
+        self.enc = encode(rows)
+        self.pos = {f: i for i, f in enumerate(self.enc.features)}
+
+    def __call__(self, hidden: set[str]) -> float:
+        X, w = self.enc.X, self.enc.w
+        cols = [i for f, i in self.pos.items() if f not in hidden]
+        k = len(self.enc.options)
+        inv, ng = np.zeros(len(X), dtype=np.int64), 1
+        for i in cols:  # missing cells (-1) are a value of their own here
+            inv, ng = refine_groups(inv, ng, X[:, i] + 1, int(self.enc.sizes[i]) + 1, max(4 * len(X), 64))
+        grouped = np.bincount(inv * k + X[:, -1], weights=w, minlength=ng * k).reshape(ng, k)
+        return float((grouped.sum(axis=1) - grouped.max(axis=1)).sum())
 
 
-def _choose_hidden(rows: Sequence[tuple[dict, str, float]], owned: set[str]) -> tuple[str, ...]:
+def _choose_hidden(rows: Sequence[tuple[dict, str, float]], owned: set[str] | frozenset[str]) -> tuple[str, ...]:
+    """The owned features a level does not see: all of them, but those whose sight lowers the
+    demonstrated decisions the level cannot reproduce (see the module docstring)."""
+    if not owned:
+        return ()
+    conflicts = _Conflicts(rows)
     hidden = set(owned)
-    current = _conflicts(rows, hidden)
+    current = conflicts(hidden)
     for f in sorted(owned):
         trial = hidden - {f}
-        c = _conflicts(rows, trial)
+        c = conflicts(trial)
         if c < current - 1e-9:
             hidden, current = trial, c
     return tuple(sorted(hidden))
@@ -145,23 +164,52 @@ def _owned(abstraction, instances) -> tuple[str, ...]:
     return tuple(out)
 
 
-def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, instructor: str | None = None,
-                 instructor_weight: float = INSTRUCTOR_WEIGHT, min_len: int = 2, max_len: int = 4,
-                 threshold: float = 0.1, max_parents: int | None = None, identify: bool = True) -> HierarchicalPolicy:
-    """Learn the task's hierarchy of diagrams from demonstrations (see the module docstring).
+@dataclass
+class _Found:
+    """A new subtask as segmentation found it: everything but its hidden features and diagram."""
 
-    demos: lists of (state, text) ending with (final state, "done"), or Demonstration / dicts with
-    `steps`, `instructor`, `weight`. A demonstration may already contain subtask calls (a
-    suggestion the instructor selected): they must name a library subtask.
-    max_parents: the learner's bound; None = 4 for subtasks and up to TOP_MAX_PARENTS for the task,
-    whose choice may depend on every object the task moves (table setting's six placements).
-    """
-    ds: list[Demonstration] = as_demonstrations(demos)
-    if not ds:
-        raise ValueError(f"no demonstrations of task '{task}' to learn from")
-    weights = [d.weight * (instructor_weight if instructor is not None and d.instructor == instructor else 1.0)
-               for d in ds]
-    known = _known(library_subtasks)
+    subtask: Subtask  # hidden = () until fitted
+    callee_owned: frozenset[str]
+    #: per instance: (demonstration index, [(view, option)] including the final `done`)
+    rows: list[tuple[int, list[tuple[dict, str]]]]
+
+
+@dataclass
+class _Segmentation:
+    """What learning a policy computes without the weights: the subtasks (reused and new, in
+    the order they were found), their instances seen through their abstractions, and the task
+    level's rewritten demonstrations. The same for the shared policy and every instructor's."""
+
+    use: dict[str, tuple[Subtask, InfluenceDiagram]]
+    found: list[_Found]
+    top: list[list[tuple[dict, str]]]  # per demonstration: (state, option) incl. the final done
+    owned_top: frozenset[str]
+    #: feature graphs learned with the demonstrations' own weights, by (diagram, features)
+    graphs: dict[tuple[str, tuple[str, ...]], dict[str, tuple[str, ...]]] = field(default_factory=dict)
+
+
+_SEGMENTS: OrderedDict[tuple, _Segmentation] = OrderedDict()
+_SEGMENT_CACHE_SIZE = 8
+
+
+def _content_key(ds: Sequence[Demonstration], task: str, known: Mapping[str, tuple[Subtask, InfluenceDiagram]],
+                 params: tuple) -> tuple:
+    """Everything segmentation reads, as one hashable value: the demonstrations' steps (not
+    their weights or instructors), the known subtasks and the identification parameters. Held
+    as tuples (hashed and compared in C), so a cache hit costs one pass over the data."""
+    demos = tuple(tuple((tuple(sorted(st.items())), t) for st, t in d.steps) for d in ds)
+    lib = tuple((name, canonical_json(known[name][0].to_dict()), known[name][1].to_json()) for name in sorted(known))
+    return (task, params, demos, lib)
+
+
+def _segment(ds: list[Demonstration], task: str, known: Mapping[str, tuple[Subtask, InfluenceDiagram]],
+             min_len: int, max_len: int, threshold: float, identify: bool) -> _Segmentation:
+    """Steps 1-2 of the module docstring, and each subtask's instances as rows (unweighted)."""
+    key = _content_key(ds, task, known, (min_len, max_len, threshold, identify))
+    hit = _SEGMENTS.get(key)
+    if hit is not None:
+        _SEGMENTS.move_to_end(key)
+        return hit
     seqs = [[_Item(s, tokenize(t)) for s, t in d.actions] for d in ds]
     finals = [d.steps[-1][0] if d.steps and d.steps[-1][1] == DONE else None for d in ds]
     tokens = [[it.token for it in seq] for seq in seqs]
@@ -192,10 +240,9 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     taken = set(known) | {task}
     done_subtasks: list[Subtask] = []
     subtasks: dict[str, Subtask] = {}
-    diagrams: dict[str, InfluenceDiagram] = {}
     for name in sorted(use, key=lambda n: (len(use[n][0].flat), n)):
-        st, d = use[name]
-        subtasks[name], diagrams[name] = st, d
+        st, _d = use[name]
+        subtasks[name] = st
         seqs = [_rewrite(seq, [tokenize(t) for t in st.template], st) for seq in seqs]
         done_subtasks.append(st)
     by_flat = {st.flat: n for n, (st, _d) in known.items()}
@@ -210,6 +257,7 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
                 continue
             new_patterns.append((c.pattern, c.params))
 
+    news: list[_Found] = []
     for pattern, params in new_patterns:
         flat = _expand(pattern, subtasks)
         # its template: the flat pattern rewritten with the shorter subtasks
@@ -221,55 +269,116 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
         name = generate_name(flat, taken)
         taken.add(name)
         placeholder = Subtask(name, tuple(params), template, tuple(flat), build_abstraction(params, [], set()))
-        instances: list[tuple[list[_Item], dict, dict, float]] = []
+        instances: list[tuple[list[_Item], dict, dict, int]] = []
         for di, seq in enumerate(seqs):
             def on_instance(window, end, binding, di=di, seq=seq):
                 end_state = seq[end].state if end < len(seq) else finals[di]
-                instances.append((window, end_state, binding, weights[di]))
+                instances.append((window, end_state, binding, di))
             seqs[di] = _rewrite(seq, [tokenize(t) for t in template], placeholder, on_instance)
         if not instances:
             continue
-        inst_states = [([it.state for it in w] + ([e] if e is not None else []), b) for w, e, b, _w in instances]
+        inst_states = [([it.state for it in w] + ([e] if e is not None else []), b) for w, e, b, _d in instances]
         abstraction = build_abstraction(params, inst_states, entities)
         owned = _owned(abstraction, inst_states)
         callees = {tokenize(t).head[1] for t in template if CALL_RE.match(t)}
-        callee_owned = {f for c in callees for f in subtasks[c].owned}
+        callee_owned = frozenset(f for c in callees for f in subtasks[c].owned)
         st = Subtask(name, tuple(params), template, tuple(flat), abstraction, owned)
         rows = []
-        for window, end_state, binding, w in instances:
-            for it, opt in zip(window, template):
-                rows.append((st.view(it.state, binding), opt, w))
+        for window, end_state, binding, di in instances:
+            one = [(st.view(it.state, binding), opt) for it, opt in zip(window, template)]
             if end_state is not None:
-                rows.append((st.view(end_state, binding), DONE, w))
-        hidden = _choose_hidden(rows, callee_owned)
-        st = replace(st, hidden=hidden)
-        rows = [({f: v for f, v in s.items() if f not in hidden}, o, w) for s, o, w in rows]
-        diagrams[name] = learn(rows, features=sorted({f for s, _o, _w in rows for f in s}),
-                               max_parents=4 if max_parents is None else max_parents)
+                one.append((st.view(end_state, binding), DONE))
+            rows.append((di, one))
+        news.append(_Found(st, callee_owned, rows))
         subtasks[name] = st
         done_subtasks.append(st)
 
-    # the task's own diagram, over the rewritten demonstrations
-    top_rows = []
-    for seq, final, w in zip(seqs, finals, weights):
-        for it in seq:
-            top_rows.append((dict(it.state), it.token.text, w))
+    top = []
+    for seq, final in zip(seqs, finals):
+        one = [(dict(it.state), it.token.text) for it in seq]
         if final is not None:
-            top_rows.append((dict(final), DONE, w))
+            one.append((dict(final), DONE))
+        top.append(one)
     top_called = {t.head[1] for seq in seqs for it in seq for t in [it.token] if t.is_call}
-    owned_top = {f for c in top_called for f in subtasks[c].owned}
-    hidden_top = _choose_hidden(top_rows, owned_top)
-    rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
-    feats = sorted({f for s, _o, _w in rows for f in s})
+    owned_top = frozenset(f for c in top_called for f in subtasks[c].owned)
+    seg = _Segmentation(use, news, top, owned_top)
+    _SEGMENTS[key] = seg
+    while len(_SEGMENTS) > _SEGMENT_CACHE_SIZE:
+        _SEGMENTS.popitem(last=False)
+    return seg
+
+
+def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, instructor: str | None = None,
+                 instructor_weight: float = INSTRUCTOR_WEIGHT, min_len: int = 2, max_len: int = 4,
+                 threshold: float = 0.1, max_parents: int | None = None, identify: bool = True) -> HierarchicalPolicy:
+    """Learn the task's hierarchy of diagrams from demonstrations (see the module docstring).
+
+    demos: lists of (state, text) ending with (final state, "done"), or Demonstration / dicts with
+    `steps`, `instructor`, `weight`. A demonstration may already contain subtask calls (a
+    suggestion the instructor selected): they must name a library subtask.
+    max_parents: the learner's bound; None = 4 for subtasks and up to TOP_MAX_PARENTS for the task,
+    whose choice may depend on every object the task moves (table setting's six placements).
+
+    Segmentation (subtasks, instances, rewritten demonstrations) does not depend on the weights,
+    so it is cached by the demonstrations' content: the shared policy and every instructor's
+    are segmented once, and so is a relearn with nothing new. Diagrams are cached by their rows
+    (decision.learn's cache), so a subtask whose instances did not change is not relearned.
+    """
+    ds: list[Demonstration] = as_demonstrations(demos)
+    if not ds:
+        raise ValueError(f"no demonstrations of task '{task}' to learn from")
+    own = [d.weight for d in ds]
+    weights = [w * (instructor_weight if instructor is not None and d.instructor == instructor else 1.0)
+               for w, d in zip(own, ds)]
+    known = _known(library_subtasks)
+    seg = _segment(ds, task, known, min_len, max_len, threshold, identify)
+
+    def fit(name: str, per_demo: Sequence[tuple[int, Sequence[tuple[dict, str]]]], hidden: Sequence[str],
+            parents: int, extra=None) -> InfluenceDiagram:
+        """One diagram; with an instructor, the feature graph is the one the demonstrations' own
+        weights give (cached in the segmentation), and only the decision is reweighted."""
+        def rows_with(ws):
+            out = [({k: v for k, v in s.items() if k not in hidden and v is not None}, o, ws[di])
+                   for di, one in per_demo for s, o in one]
+            return [({**s, **extra(s)}, o, w) for s, o, w in out] if extra else out
+        rows = rows_with(weights)
+        feats = sorted({k for s, _o, _w in rows for k in s})
+        if extra:
+            feats = sorted(set(feats) - {WHOLE})
+            feats = [WHOLE, *feats]
+        key = (name, tuple(feats))
+        graph = seg.graphs.get(key)
+        if graph is None and instructor is not None:
+            base = learn(rows_with(own), features=feats, max_parents=parents)
+            graph = seg.graphs[key] = {f: base.parents(f) for f in base.features}
+        d = learn(rows, features=feats, max_parents=parents, chance_parents=graph)
+        if graph is None and weights == own:
+            seg.graphs[key] = {f: d.parents(f) for f in d.features}
+        return d
+
+    subtasks: dict[str, Subtask] = {n: st for n, (st, _d) in seg.use.items()}
+    diagrams: dict[str, InfluenceDiagram] = {n: d for n, (_st, d) in seg.use.items()}
+    for f in seg.found:
+        rows = [(v, o, weights[di]) for di, one in f.rows for v, o in one]
+        hidden = _choose_hidden(rows, f.callee_owned)
+        st = replace(f.subtask, hidden=hidden)
+        diagrams[st.name] = fit(st.name, f.rows, hidden, 4 if max_parents is None else max_parents)
+        subtasks[st.name] = st
+
+    # the task's own diagram, over the rewritten demonstrations
+    top_rows = [(s, o, weights[di]) for di, one in enumerate(seg.top) for s, o in one]
+    hidden_top = _choose_hidden(top_rows, seg.owned_top)
+    per_top = list(enumerate(seg.top))
+    feats = sorted({f for s, _o, _w in top_rows for f, v in s.items() if f not in hidden_top and v is not None})
     top_parents = min(max(len(feats), 1), TOP_MAX_PARENTS) if max_parents is None else max_parents
-    diagrams[task] = learn(rows, features=feats, max_parents=top_parents)
+    diagrams[task] = fit(task, per_top, hidden_top, top_parents)
     whole: tuple[str, ...] = ()
+    rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
     if _unreproduced(diagrams[task], rows) > 0:
         # a long sequential task (risotto): no few features tell every demonstrated situation
         # apart, so the task also sees the whole state as one feature (see whole_value)
         whole = tuple(f for f in feats if len({repr(s.get(f)) for s, _o, _w in rows}) > 1)
-        rows = [({**s, WHOLE: whole_value(s, whole)}, o, w) for s, o, w in rows]
-        diagrams[task] = learn(rows, features=[WHOLE, *feats], max_parents=top_parents)
+        diagrams[task] = fit(task, per_top, hidden_top, top_parents, extra=lambda s: {WHOLE: whole_value(s, whole)})
     used = _reachable(task, diagrams, subtasks)
     return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
                               {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor, whole)

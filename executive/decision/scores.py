@@ -83,7 +83,7 @@ def distinct_rows(X: np.ndarray, w: np.ndarray, sizes: np.ndarray) -> tuple[np.n
     return X[first], np.bincount(inv, weights=w, minlength=len(first))
 
 
-def _refine(inv: np.ndarray, ng: int, col: np.ndarray, size: int, dense: int) -> tuple[np.ndarray, int]:
+def refine_groups(inv: np.ndarray, ng: int, col: np.ndarray, size: int, dense: int) -> tuple[np.ndarray, int]:
     """Groups split further by one more column. Numbers stay a plain mixed-radix code while
     there are at most `dense` of them (no renumbering needed), and are renumbered densely (only
     the configurations that occur) beyond that, so they never outgrow the data."""
@@ -139,7 +139,7 @@ class FamilyScorer:
         if g is None:
             inv, nq = self.groups(parents[:-1])
             p = parents[-1]
-            g = _refine(inv, nq, self._cols[p], self._sizes[p], self._dense)
+            g = refine_groups(inv, nq, self._cols[p], self._sizes[p], self._dense)
             self._groups[parents] = g
         return g
 
@@ -181,36 +181,41 @@ class FamilyScorer:
             self._cache[key] = s
         return s
 
-    def prefill(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> None:
-        """Score child | parents ∪ {c} for every candidate c at once (BIC): one bincount over
-        every candidate's refined groups side by side, instead of a handful of array calls per
-        family. The search then finds them in the cache; results equal __call__'s."""
-        if self.kind != "bic":
-            return
+    def extension_scores(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> np.ndarray:
+        """Scores of child | parents ∪ {c} for every candidate c (none of them in parents), with
+        the families not yet cached scored at once (BIC): one bincount over every candidate's
+        refined groups side by side instead of a handful of array calls per family. Equal to
+        __call__'s results, and cached like them."""
         base = tuple(sorted(parents))
-        todo = [c for c in candidates if c not in base and (child, tuple(sorted(base + (c,)))) not in self._cache]
-        if len(todo) < 2:
-            return
-        inv, nq = self.groups(base)
-        r = self._sizes[child]
-        n = len(inv)
-        spans = np.array([nq * self._sizes[c] for c in todo], dtype=np.int64)
-        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
-        codes = np.concatenate([inv * self._sizes[c] + self._cols[c] for c in todo]) + np.repeat(offsets, n)
-        w = np.tile(self.w, len(todo))
-        total = int(spans.sum())
-        nj = np.bincount(codes, weights=w, minlength=total)
-        fam = np.bincount(codes * r + np.tile(self._cols[child], len(todo)), weights=w, minlength=total * r)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
-            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
-        lj = np.add.reduceat(tj, offsets)
-        lf = np.add.reduceat(tf, offsets * r)
-        q0 = 1.0
-        for p in base:
-            q0 *= self._sizes[p]
-        for k, c in enumerate(todo):
-            q = q0 * self._sizes[c]
-            self._cache[(child, tuple(sorted(base + (c,))))] = \
-                float(lf[k] - lj[k]) - 0.5 * self._logn * (r - 1) * q
+        keys = [(child, tuple(sorted(base + (c,)))) for c in candidates]
+        todo = [k for k, key in enumerate(keys) if key not in self._cache]
+        if self.kind == "bic" and len(todo) >= 2:
+            cs = [candidates[k] for k in todo]
+            inv, nq = self.groups(base)
+            r = self._sizes[child]
+            n = len(inv)
+            spans = np.array([nq * self._sizes[c] for c in cs], dtype=np.int64)
+            offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
+            codes = np.concatenate([inv * self._sizes[c] + self._cols[c] for c in cs]) + np.repeat(offsets, n)
+            w = np.tile(self.w, len(cs))
+            total = int(spans.sum())
+            nj = np.bincount(codes, weights=w, minlength=total)
+            fam = np.bincount(codes * r + np.tile(self._cols[child], len(cs)), weights=w, minlength=total * r)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                tj = np.where(nj > 0, nj * np.log(nj), 0.0)
+                tf = np.where(fam > 0, fam * np.log(fam), 0.0)
+            lj = np.add.reduceat(tj, offsets)
+            lf = np.add.reduceat(tf, offsets * r)
+            q0 = 1.0
+            for p in base:
+                q0 *= self._sizes[p]
+            for t, k in enumerate(todo):
+                q = q0 * self._sizes[cs[t]]
+                self._cache[keys[k]] = float(lf[t] - lj[t]) - 0.5 * self._logn * (r - 1) * q
+        return np.array([self(child, key[1]) if key not in self._cache else self._cache[key] for key in keys])
 
+    def prefill(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> None:
+        """Cache child | parents ∪ {c} for every candidate c (see extension_scores)."""
+        cs = [c for c in candidates if c not in parents]
+        if cs:
+            self.extension_scores(child, parents, cs)

@@ -21,7 +21,7 @@ from math import comb
 import numpy as np
 
 from .data import TIE
-from .scores import FamilyScorer, _refine
+from .scores import FamilyScorer, refine_groups
 
 EXHAUSTIVE_LIMIT = 20000
 
@@ -73,10 +73,11 @@ def hill_climb(scorer: FamilyScorer, nodes: Sequence[int], *, max_parents: int,
 
     def column(j: int) -> None:
         pj = parents[j]
-        scorer.prefill(nodes[j], [nodes[p] for p in pj], [nodes[i] for i in range(n) if i != j and i not in pj])
-        for i in range(n):
-            if i != j:
-                D[i, j] = scorer(nodes[j], tuple(sorted(nodes[p] for p in pj ^ {i}))) - local[j]
+        adds = [i for i in range(n) if i != j and i not in pj]
+        if adds:
+            D[adds, j] = scorer.extension_scores(nodes[j], [nodes[p] for p in pj], [nodes[i] for i in adds]) - local[j]
+        for i in pj:
+            D[i, j] = scorer(nodes[j], tuple(sorted(nodes[p] for p in pj if p != i))) - local[j]
 
     for j in range(n):
         column(j)
@@ -156,7 +157,7 @@ class Reproduction:
         if g is None:
             inv, ng = self._group(parents[:-1])
             p = parents[-1]
-            g = _refine(inv, ng, self._cols[p], int(self.sizes[p]), max(4 * len(self.states), 64))
+            g = refine_groups(inv, ng, self._cols[p], int(self.sizes[p]), max(4 * len(self.states), 64))
             self._groups[parents] = g
         return g
 

@@ -18,7 +18,7 @@ from collections.abc import Mapping, Sequence
 from itertools import product
 from typing import Any
 
-from executive.vocabulary import DONE
+from executive.vocabulary import DONE  # noqa: F401  (re-exported: studies.hanoi)
 
 DISKS: tuple[str, ...] = ("red disk", "green disk", "blue disk")  # code order, largest first
 SIZE = {"red disk": 3, "green disk": 2, "blue disk": 1}
