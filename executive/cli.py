@@ -36,6 +36,9 @@ COMMANDS: dict[str, str] = {
     "watch": "print a running daemon's feedback and state as they arrive",
     "gui": "serve the teaching page: a web client of a running daemon",
     "demo": "the main job: teach, learn, execute and correct a whole study on an embedded daemon",
+    "replay": "step through a recorded demonstration or execution in simulation (check, pictures, HTML)",
+    "correct-at": "correct an ended execution at step K after the fact, and run on from there",
+    "report": "write the studies' HTML report with plots next to the seed's numbers",
 }
 
 class _Subparsers:
@@ -51,7 +54,7 @@ class _Subparsers:
 
 
 def _available(name: str) -> bool:
-    return importlib.util.find_spec(f"executive.commands.{name}") is not None
+    return importlib.util.find_spec(f"executive.commands.{name.replace('-', '_')}") is not None
 
 
 def build_parser(command: str | None = None, *, every: bool = False) -> argparse.ArgumentParser:
@@ -69,7 +72,7 @@ def build_parser(command: str | None = None, *, every: bool = False) -> argparse
         if not _available(name):
             continue  # not built yet
         if every or name == command:
-            importlib.import_module(f"executive.commands.{name}").register(wrapped)
+            importlib.import_module(f"executive.commands.{name.replace('-', '_')}").register(wrapped)
         else:
             sub.add_parser(name, help=description, add_help=False)
     return parser

@@ -54,6 +54,8 @@ def run(args) -> int:
 
 def _event(e: dict) -> None:
     data = e["data"]
+    if e["kind"] == "pose":
+        return  # poses for `executive replay` (docs/replay.md), not for reading
     if e["kind"] == "help":
         print(f"       ? help: {data.get('reason')} {', '.join(data.get('options') or [])}")
     elif e["kind"] == "correction":

@@ -22,6 +22,7 @@ from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, parse_option
 from executive.memory import Library
 from executive.session.learning import frames_to_json
+from executive.session.poses import record_pose
 from executive.vocabulary import Step
 
 Notify = Callable[[str, str, dict], None]  # (feedback kind, text, data)
@@ -75,7 +76,9 @@ class ExecutionSession:
         self.initial_state = perceive(self.world).to_dict()
         if self.library is not None:
             self.record_id = self.library.start_record("execution", self.task, self.scenario, self.instructor,
-                                                       self.initial_state, self.meta)
+                                                       self.initial_state,
+                                                       {**self.meta, "goal": self.world.goal_name})
+            record_pose(self.library, self.record_id, self.world, None)  # replay checks poses against these
         return self.record_id
 
     @property
@@ -136,6 +139,7 @@ class ExecutionSession:
         self.steps.append(step)
         if self.library is not None and self.record_id is not None:
             self.library.append_step(self.record_id, step)
+            record_pose(self.library, self.record_id, self.world, step.index, step.instruction)
         assert self._pending is not None
         self.taken.append(_Taken(self._pending.snapshot, self._pending.stack, step, self._pending.state))
         kind = "success" if status == "success" else "error"

@@ -17,6 +17,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, parse
 from executive.memory import Library
+from executive.session.poses import record_pose
 from executive.skills.run import SkillRun
 from executive.vocabulary import CALL_RE, Instruction, Step
 
@@ -100,11 +101,13 @@ class TeachingSession:
             self.record_id = self.library.start_record(
                 "demonstration", self.task, self.scenario, self.instructor, self.initial_state.to_dict(),
                 {**self.meta, "goal": self.world.goal_name})
+            record_pose(self.library, self.record_id, self.world, None)  # replay checks poses against these
         return self.record_id
 
     def _store(self, step: Step) -> None:
         if self.library is not None and self.record_id is not None:
             self.library.append_step(self.record_id, step)
+            record_pose(self.library, self.record_id, self.world, step.index, step.instruction)
         self.steps.append(step)
 
     def command(self, text: str) -> CommandResult:
