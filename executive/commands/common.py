@@ -55,6 +55,10 @@ def known_scenarios() -> list[str]:
 
 
 def scenario_help(what: str = "the world") -> str:
+    """The help text of a SCENARIO argument, listing the known scenarios when help is being printed
+    (listing them loads the scenario module, which a client that only runs need not pay for)."""
+    if not {"-h", "--help"} & set(sys.argv[1:]):
+        return f"{what}: a scenario name or the path to a scenario .toml file"
     return f"{what}: a scenario name ({', '.join(known_scenarios())}) or the path to a scenario .toml file"
 
 

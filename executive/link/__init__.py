@@ -6,11 +6,25 @@ Knows nothing of the world, the tree or the diagrams; the daemon plugs a handler
 from executive.link.client import LinkClient, NoReply, Subscription
 from executive.link.config import DEFAULT_ENDPOINT, ConfigError, add_arguments, config_from_args, make_config
 from executive.link.keys import COMMANDS, DEFAULT_ROBOT, QUERIES, Keys, keys
-from executive.link.messages import (
-    MAX_PAYLOAD, CorrectionRequest, DemonstrationRequest, ExecuteRequest, Feedback, InstructionRequest,
-    InterruptRequest, RequestError, StatePublication, Verdict, parse_request)
-from executive.link.server import LinkError, LinkServer
-from executive.link.shutdown import ShutdownSignals
+
+# The messages (pydantic models) and the server are imported on first use: a client command
+# (`executive interrupt pause`) needs neither, and it must start quickly (issue 15 item 4).
+_LAZY = {
+    **dict.fromkeys(("MAX_PAYLOAD", "CorrectionRequest", "DemonstrationRequest", "ExecuteRequest", "Feedback",
+                     "InstructionRequest", "InterruptRequest", "RequestError", "StatePublication", "Verdict",
+                     "parse_request"), "executive.link.messages"),
+    **dict.fromkeys(("LinkError", "LinkServer"), "executive.link.server"),
+    "ShutdownSignals": "executive.link.shutdown",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'executive.link' has no attribute {name!r}")
 
 __all__ = [
     "COMMANDS", "DEFAULT_ENDPOINT", "DEFAULT_ROBOT", "MAX_PAYLOAD", "ConfigError", "CorrectionRequest",
