@@ -23,8 +23,12 @@ def register(sub) -> None:
     p.add_argument("--version", type=int, metavar="N", help="a stored version (default: the newest shared one)")
     p.add_argument("--instructor", help="that instructor's own policy instead of the shared one")
     p.add_argument("--diagram", metavar="NAME", help="only this diagram of the task's policy (e.g. fetch_put)")
-    p.add_argument("--format", choices=("text", "dot", "bifxml", "json"), default="text",
-                   help="text: structure and tables; dot: Graphviz; bifxml: BIF 0.3 XML; json: the stored documents")
+    p.add_argument("--format", choices=("text", "dot", "bifxml", "json", "svg", "png"), default="text",
+                   help="text: structure and tables; dot: Graphviz; bifxml: BIF 0.3 XML; json: the stored documents;"
+                        " svg/png: a picture, one named panel per diagram (networkx + matplotlib)")
+    p.add_argument("--out", metavar="FILE", help="svg/png: write the picture here (svg without --out: standard output)")
+    p.add_argument("--tree", action="store_true",
+                   help="the behaviour tree that runs the task instead (dot: py_trees' dot; svg/png: drawn from it)")
     p.set_defaults(func=run)
 
 
@@ -33,10 +37,10 @@ def _diagrams(library, args):
     from executive.session.learning import NothingToLearn, load_policy
     found = library.load_diagram(args.task, version=args.version, instructor=args.instructor)
     if found is not None and json.loads(found[1]).get("format") == PART_FORMAT:
-        from executive.decision import io
+        from executive.decision import InfluenceDiagram
         part = json.loads(found[1])
         signature = _signature(part)
-        return found[0], {part["name"]: io.from_dict(part["diagram"])}, {part["name"]: signature}
+        return found[0], {part["name"]: InfluenceDiagram.from_json(json.dumps(part["diagram"]))}, {part["name"]: signature}
     try:
         policy = load_policy(library, args.task, version=args.version, instructor=args.instructor)
     except NothingToLearn as exc:
@@ -74,6 +78,9 @@ def run(args) -> int:
             raise InputError(f"--diagram {args.diagram!r} is not part of {args.task}'s policy; its diagrams: "
                              + ", ".join(diagrams))
         diagrams = {args.diagram: diagrams[args.diagram]}
+    if args.format in ("svg", "png") or getattr(args, "tree", False):
+        from executive.session.figures import show_picture  # docs/replay.md
+        return show_picture(args, diagrams, signatures)
     if args.format == "dot":
         for name, diagram in diagrams.items():
             print(re.sub(r"^digraph \w+", f"digraph {json.dumps(name)}", diagram.to_dot(), count=1))
