@@ -1,12 +1,19 @@
 """Benchmark of the decision layer against pyAgrum and pgmpy, measured in one run.
 
-Prints one table (acceptance 8 of issue 3): decision latency with full evidence and with one
-decision parent missing, ours and pyAgrum's (ID built once; per query setEvidence +
-makeInference + optimalDecision); structure learning time and BIC (natural log, scored by the
-same function on the same data) for ours, pyAgrum greedy hill climbing and pgmpy
-HillClimbSearch; the time of one on-line correction.
+Prints one table (acceptance 8 of issue 3, acceptance 3 of issue 11): decision latency with full
+evidence and with one decision parent missing, ours and pyAgrum's (ID built once; per query
+setEvidence + makeInference + optimalDecision); structure learning time and BIC (natural log,
+scored by the same function on the same data) for ours, pyAgrum greedy hill climbing and pgmpy
+HillClimbSearch; the time of one on-line correction; risotto: every policy of twelve
+instructors learned from scratch, and one more demonstration added to a learned library.
 
-Run: python bench/decision.py [--queries N]
+Learning times are CPU seconds of this process (`time.process_time`, best of --repeat), so the
+other jobs of a shared machine do not distort the comparison; wall seconds are printed beside
+them. pyAgrum runs with one thread (its default uses every core, which on a loaded two-core
+machine only adds contention to its wall time and CPU to its process time).
+
+Run: python bench/decision.py [--queries N] [--repeat N] [--risotto-library DIR | --no-risotto]
+(without a library the twelve risotto instructors are first recorded in the simulator, ~2 min).
 """
 
 from __future__ import annotations
@@ -24,7 +31,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from executive.decision import InfluenceDiagram, learn, structure_score  # noqa: E402
+from executive.decision import InfluenceDiagram, learn, learn_policy, structure_score  # noqa: E402
+from executive.decision.learn_hierarchy import clear_cache  # noqa: E402
 from studies import hanoi  # noqa: E402
 
 
@@ -95,7 +103,19 @@ def frame(rows):
     return pd.DataFrame([{**{k: str(v) for k, v in s.items()}, "action": o} for s, o in rows])
 
 
-def structures(rows, max_parents):
+def timed(fn, repeat):
+    """(result, best CPU seconds, wall seconds of that run) over `repeat` runs."""
+    best = None
+    for _ in range(repeat):
+        t, w = time.process_time(), time.perf_counter()
+        out = fn()
+        cpu, wall = time.process_time() - t, time.perf_counter() - w
+        if best is None or cpu < best[1]:
+            best = (out, cpu, wall)
+    return best
+
+
+def structures(rows, max_parents, repeat=3):
     import pyagrum as gum
     results = {}
     features = sorted({k for s, _ in rows for k in s})
@@ -104,43 +124,92 @@ def structures(rows, max_parents):
         return structure_score(rows, {f: parents.get(f, []) for f in features}, dps)
 
     for label, reproduce in (("ours (reproduction-constrained)", True), ("ours (plain BIC)", False)):
-        t = time.perf_counter()
-        d = learn(rows, max_parents=max_parents, reproduce=reproduce)
-        dt = time.perf_counter() - t
-        results[label] = (dt, score({f: d.parents(f) for f in features}, d.decision_parents))
+        d, cpu, wall = timed(lambda: learn(rows, max_parents=max_parents, reproduce=reproduce), repeat)
+        results[label] = (cpu, wall, score({f: d.parents(f) for f in features}, d.decision_parents))
 
     df = frame(rows)
-    t = time.perf_counter()
-    learner = gum.BNLearner(df)
-    learner.useScoreBIC()
-    learner.useNoPrior()
-    learner.useGreedyHillClimbing()
-    learner.setMaxIndegree(max_parents)
-    for f in features:
-        learner.addForbiddenArc("action", f)
-    dag = learner.learnDAG()
-    dt = time.perf_counter() - t
-    pp = {learner.nameFromId(n): [learner.nameFromId(p) for p in dag.parents(n)] for n in dag.nodes()}
-    results["pyAgrum greedy hill climbing"] = (dt, score(pp, pp["action"]))
+
+    def agrum():
+        learner = gum.BNLearner(df)
+        learner.setNumberOfThreads(1)
+        learner.useScoreBIC()
+        learner.useNoPrior()
+        learner.useGreedyHillClimbing()
+        learner.setMaxIndegree(max_parents)
+        for f in features:
+            learner.addForbiddenArc("action", f)
+        dag = learner.learnDAG()
+        return {learner.nameFromId(n): [learner.nameFromId(p) for p in dag.parents(n)] for n in dag.nodes()}
+
+    pp, cpu, wall = timed(agrum, repeat)
+    results["pyAgrum greedy hill climbing"] = (cpu, wall, score(pp, pp["action"]))
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         logging.getLogger("pgmpy").setLevel(logging.ERROR)
         from pgmpy.causal_discovery import ExpertKnowledge
         from pgmpy.estimators import HillClimbSearch
-        t = time.perf_counter()
-        ek = ExpertKnowledge(forbidden_edges=[("action", f) for f in features])
-        dag = HillClimbSearch(df).estimate(scoring_method="bic-d", max_indegree=max_parents,
-                                           expert_knowledge=ek, show_progress=False)
-        dt = time.perf_counter() - t
-    pp = {n: list(dag.get_parents(n)) for n in dag.nodes()}
-    results["pgmpy HillClimbSearch"] = (dt, score(pp, pp.get("action", [])))
+
+        def pgm():
+            ek = ExpertKnowledge(forbidden_edges=[("action", f) for f in features])
+            dag = HillClimbSearch(df).estimate(scoring_method="bic-d", max_indegree=max_parents,
+                                               expert_knowledge=ek, show_progress=False)
+            return {n: list(dag.get_parents(n)) for n in dag.nodes()}
+
+        pp, cpu, wall = timed(pgm, 1)
+    results["pgmpy HillClimbSearch"] = (cpu, wall, score(pp, pp.get("action", [])))
     return results
+
+
+def risotto_demonstrations(library_dir):
+    """The twelve scripted instructors' risotto demonstrations as the learner takes them."""
+    from executive.memory import Library
+    from executive.session.learning import demonstrations
+    if library_dir is None:
+        from studies import risotto_instructors
+        library_dir = tempfile.mkdtemp(prefix="bench-risotto-")
+        risotto_instructors.record(library_dir)
+    with Library(library_dir) as lib:
+        return demonstrations(lib, "risotto")
+
+
+def risotto_learning(demos, repeat):
+    """(label, CPU s, wall s, what) rows: all policies from scratch; one demonstration added."""
+    who = sorted({d["instructor"] for d in demos})
+
+    def everything(ds):
+        out = [learn_policy(ds, task="risotto")]
+        return out + [learn_policy(ds, task="risotto", instructor=w) for w in sorted({d["instructor"] for d in ds})]
+
+    def scratch():
+        clear_cache()
+        return everything(demos)
+
+    pols, cpu, wall = timed(scratch, repeat)
+    rows = [("risotto, 12 instructors: every policy from scratch (shared + 12 own)", cpu, wall,
+             f"{len(pols)} policies, {sum(len(d['steps']) for d in demos)} steps")]
+    last = demos[-1]
+
+    def added():
+        clear_cache()
+        everything(demos[:-1])  # the learned library, as a running daemon holds it
+        t, w = time.process_time(), time.perf_counter()
+        learn_policy(demos, task="risotto")
+        learn_policy(demos, task="risotto", instructor=last["instructor"])
+        return time.process_time() - t, time.perf_counter() - w
+
+    best = min((added() for _ in range(repeat)), key=lambda x: x[0])
+    rows.append(("risotto: one demonstration added to a learned library (shared + its instructor's)",
+                 best[0], best[1], f"{len(who) - 1} -> {len(who)} demonstrations"))
+    return rows
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--queries", type=int, default=2000)
+    ap.add_argument("--repeat", type=int, default=3, help="runs per learning measurement (best CPU time counts)")
+    ap.add_argument("--risotto-library", help="a library with the twelve risotto demonstrations (else recorded)")
+    ap.add_argument("--no-risotto", action="store_true", help="skip the risotto learning rows")
     args = ap.parse_args(argv)
 
     hanoi_rows = hanoi.study_rows()
@@ -159,12 +228,13 @@ def main(argv=None):
                          f"| {tm*1e6:.0f} / {tp*1e6:.0f} | n/a | {tm/om:.0f}× |")
 
     for name, rows in (("synthetic 10 var × 2000", synth), ("Hanoi study (164 rows)", hanoi_rows)):
-        res = structures(rows, 4)
-        for label, (dt, bic) in res.items():
+        res = structures(rows, 4, args.repeat)
+        for label, (cpu, wall, bic) in res.items():
             col = {"pyAgrum greedy hill climbing": 1, "pgmpy HillClimbSearch": 2}.get(label, 0)
             cells = ["", "", ""]
-            cells[col] = f"{dt*1e3:.1f} ms, BIC {bic:.2f}"
-            lines.append(f"| structure learning: {label} | {name} | {cells[0]} | {cells[1]} | {cells[2]} | |")
+            cells[col] = f"{cpu*1e3:.1f} ms CPU ({wall*1e3:.0f} wall), BIC {bic:.2f}"
+            ratio = f"{res['pyAgrum greedy hill climbing'][0] / cpu:.2f}×" if col == 0 else ""
+            lines.append(f"| structure learning: {label} | {name} | {cells[0]} | {cells[1]} | {cells[2]} | {ratio} |")
 
     s = hanoi.state_from_code("RML")
     times = []
@@ -174,6 +244,9 @@ def main(argv=None):
         times.append(time.perf_counter() - t)
     m, p = percentiles(times)
     lines.append(f"| one correction (update), median / p99 (ms) | Hanoi | {m*1e3:.2f} / {p*1e3:.2f} | | | |")
+    if not args.no_risotto:
+        for label, cpu, wall, what in risotto_learning(risotto_demonstrations(args.risotto_library), args.repeat):
+            lines.append(f"| {label} | {what} | {cpu:.2f} s CPU ({wall:.1f} s wall) | n/a | n/a | |")
     print("\n".join(lines))
 
 

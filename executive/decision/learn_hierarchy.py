@@ -192,6 +192,11 @@ _SEGMENTS: OrderedDict[tuple, _Segmentation] = OrderedDict()
 _SEGMENT_CACHE_SIZE = 8
 
 
+def clear_cache() -> None:
+    """Forget every cached segmentation (benchmarks measure learning from scratch with it)."""
+    _SEGMENTS.clear()
+
+
 def _content_key(ds: Sequence[Demonstration], task: str, known: Mapping[str, tuple[Subtask, InfluenceDiagram]],
                  params: tuple) -> tuple:
     """Everything segmentation reads, as one hashable value: the demonstrations' steps (not

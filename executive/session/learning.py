@@ -151,7 +151,15 @@ def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None
             policy.rename(name, old)
 
 
-def learn_task(library: Library, task: str) -> LearnReport:
+def learn_task(library: Library, task: str, *, instructors: bool | list[str] = True) -> LearnReport:
+    """Learn the task's shared policy (and, with `instructors`, every instructor's own, or those
+    listed) from everything the library holds, and store each as a new version.
+
+    Work that did not change is not redone: segmentation (the subtasks and their instances) is
+    cached in memory by the demonstrations' content and shared by the shared policy and every
+    instructor's, so a relearn in the same process after one more demonstration costs one
+    segmentation and the diagrams' searches (see docs/decision.md, "Learning speed").
+    """
     demos = demonstrations(library, task)
     if not demos:
         known = ", ".join(library.tasks()) or "none"
@@ -169,12 +177,41 @@ def learn_task(library: Library, task: str) -> LearnReport:
         if name in policy.subtasks:
             library.save_diagram(name, part, kind="subtask", meta={"learned_in": task})
     per = {}
-    for who in sorted({d["instructor"] for d in demos if d["instructor"]}):
+    everyone = sorted({d["instructor"] for d in demos if d["instructor"]})
+    chosen = everyone if instructors is True else [w for w in everyone if instructors and w in instructors]
+    for who in chosen:
         own = learn_policy(demos, task=task, library_subtasks=reuse, instructor=who)
+        _keep_names(own, library, task)
         _replay(own, [f for f in fixes if f.get("instructor") == who])
         per[who] = library.save_diagram(task, own.to_json(), instructor=who, meta={**meta, "instructor": who})
     rows = sum(len(d["steps"]) for d in demos)
     return LearnReport(task, version, len(demos), applied, rows, policy, per)
+
+
+def update_with(library: Library, task: str, record_id: str | None = None) -> LearnReport:
+    """The incremental entry point for on-line learning: call it after a demonstration of `task`
+    was stored (`record_id`, the finished record) or a correction was recorded (no record).
+
+    Relearns the shared policy and the policy of the instructor who gave that demonstration
+    (with a correction: only the shared one), stores both as new versions and returns the
+    report; the next `load_policy` (the next run) uses them. The other instructors' policies
+    keep their version until the next `learn_task` (`executive learn`): one more demonstration
+    is background (weight 1) to them, their own demonstrations weigh 10.
+
+    Cost, measured in bench/decision.py: one segmentation of all demonstrations plus the
+    searches of the diagrams whose rows changed; the rest is cached in memory by content, so
+    a daemon that keeps running learns faster than a fresh `executive learn` process. Safe to
+    run in a background thread (it reads the library and writes new versions only; learning
+    itself touches no shared state but the content-keyed caches, which only ever gain entries).
+    """
+    who: list[str] = []
+    if record_id is not None:
+        record = library.record(record_id)
+        if record.info.task != task:
+            raise ValueError(f"record {record_id} is a demonstration of '{record.info.task}', not of '{task}'")
+        if record.info.instructor:
+            who = [record.info.instructor]
+    return learn_task(library, task, instructors=who)
 
 
 def load_policy(library: Library, task: str, *, version: int | None = None, instructor: str | None = None):
