@@ -23,7 +23,7 @@ from typing import Any
 
 from executive.hw.perception import perceive, true_placement
 from executive.hw.world import World
-from executive.language import _CALL_RE as CALL_RE
+from executive.vocabulary import CALL_RE
 from executive.language import LanguageError, parse, parse_option
 from executive.memory import Library
 from executive.memory.models import Record
