@@ -20,6 +20,7 @@ import difflib
 import re
 from dataclasses import dataclass, field
 
+from executive.errors import InputError
 from executive.vocabulary import CALL_RE, GRIPPERS, VERBS, Instruction, SubtaskCall
 
 #: synonyms a person may type → canonical verb
@@ -61,8 +62,10 @@ VALID_AMOUNTS_TEXT = "N tbsp, N cup, N/M cup or all (e.g. 2 tbsp, 1/2 cup, all)"
 VALID_DURATIONS_TEXT = "N min or N s (e.g. wait 5 min, wait 30 s)"
 
 
-class LanguageError(ValueError):
-    """A sentence that is not an instruction; the message says what was wrong and what is valid."""
+class LanguageError(InputError, ValueError):
+    """A sentence that is not an instruction; the message says what was wrong and what is valid.
+    An input error (exit 2 wherever it reaches the command line); still a ValueError for callers
+    that parse."""
 
     def __init__(self, message: str, suggestions: list[str] | None = None) -> None:
         super().__init__(message)

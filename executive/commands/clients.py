@@ -165,11 +165,11 @@ class _Lines:
         import queue
         import threading
         self._queue: queue.Queue[str | None] = queue.Queue()
-        self._stream = stream
+        self.stream = stream
         threading.Thread(target=self._read, daemon=True, name="prompt").start()
 
     def _read(self) -> None:
-        for line in self._stream:
+        for line in self.stream:
             self._queue.put(line.rstrip("\n"))
         self._queue.put(None)
 
@@ -240,6 +240,8 @@ def follow_run(client: LinkClient, run_ref: str, *, instructor: str, timeout: fl
                 if text is False and not client.daemon_alive:
                     print(f"\n{gone_text(client)}; the run's outcome is unknown", file=sys.stderr)
                     return EXIT_FAILED
+            if not getattr(lines.stream, "isatty", lambda: False)():
+                print(text, file=out, flush=True)  # typed by a script: show what was answered
             text = text.strip()
             if not text:
                 print("the robot waits for a correction (`executive correct \"…\"`)", file=out, flush=True)

@@ -198,7 +198,7 @@ class Daemon:
             self._in_command = None
         slot.verdict = verdict
         slot.done.set()
-        commands_log.info("%s", _command_line(slot.kind, slot.request, verdict))
+        commands_log.info("%s", _command_line(slot.kind, slot.request, verdict, self.scenario.lexicon()))
         if TRACE:
             log.warning("trace %s: queued %.3f ms, processed %.3f ms", slot.kind, (t0 - slot.received) * 1e3,
                         (time.perf_counter() - t0) * 1e3)
@@ -632,12 +632,20 @@ class Daemon:
 
 
 
-def _command_line(kind: str, request, verdict: Verdict) -> str:
-    """'p01 instruction "pick up the blue disk": accepted cmd-3' — who, what, verdict."""
+def _command_line(kind: str, request, verdict: Verdict, lexicon=None) -> str:
+    """'p01 instruction "pick up the blue disk" (pick up blue disk): accepted cmd-3' — who, what
+    (and the canonical form understood, when it differs), verdict."""
     who = getattr(request, "instructor", None) or "someone"
     what = getattr(request, "text", None)
+    understood = ""
+    if what is not None and verdict.ok:
+        try:
+            canonical = parse_option(what, lexicon).text
+        except ValueError:
+            canonical = what
+        understood = f" ({canonical})" if canonical != what else ""
     if what is None:
         parts = [getattr(request, name, None) for name in ("action", "task", "name")]
         what = " ".join(str(p) for p in parts if p)
     result = f"accepted {verdict.id}" if verdict.ok else f"refused: {verdict.error}"
-    return f"{who} {kind} \"{what}\": {result}"
+    return f"{who} {kind} \"{what}\"{understood}: {result}"

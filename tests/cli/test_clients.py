@@ -193,7 +193,8 @@ def test_the_daemon_terminal_shows_one_line_per_command(taught, tmp_path):
         daemon.send_signal(signal.SIGTERM)
         _, err = daemon.communicate(timeout=60)
     lines = err.splitlines()
-    assert any(l.endswith('p05 instruction "move to the blue disk.": accepted cmd-1') for l in lines), err
+    assert any(l.endswith('p05 instruction "move to the blue disk." (move to blue disk): accepted cmd-1')
+               for l in lines), err
     assert any('operator interrupt "resume": refused: not paused' in l for l in lines), err
     # developer diagnostics and logger names stay behind -v
     assert not any("executive.link" in l or "WARNING" in l or "callback thread" in l for l in lines), err
