@@ -1,7 +1,10 @@
 """Scenario files: one TOML file per world, validated by pydantic.
 
 A scenario is data only — fixtures, movable objects, the verbs allowed, the rules, goals and the
-features perception exposes. Errors name the file, the field and the reason, because the people
+features perception exposes — plus the name of its *domain* (`domain = "kitchen"`): the package
+that gives a world family its typed state, predicates, behaviours, perception features and goal
+judges (`executive/hw/domain.py`). Loading a scenario does not import its domain (clients that only
+parse instructions stay light); a World does, and checks that the domain provides what the file uses. Errors name the file, the field and the reason, because the people
 who write scenarios are robotics engineers editing a text file, not Python programmers.
 """
 
@@ -39,6 +42,12 @@ NAMED_COLOURS: dict[str, Colour] = {
     "orange": (0.95, 0.55, 0.1, 1.0), "cream": (0.95, 0.9, 0.75, 1.0), "dark red": (0.5, 0.05, 0.1, 1.0),
     "olive": (0.5, 0.5, 0.1, 1.0), "beige": (0.85, 0.78, 0.6, 1.0),
 }
+
+
+#: feature groups every world reports without a domain: objects (where each is), grippers, robot
+#: (where it is), rooms (which room), layout (relative placements on setting fixtures), stacks (what
+#: each flat-topped object carries)
+GENERIC_GROUPS: tuple[str, ...] = ("objects", "grippers", "robot", "rooms", "layout", "stacks")
 
 
 class ScenarioError(ValueError):
@@ -133,6 +142,9 @@ class MovableObject(_Shaped):
     #: the kind of thing it is for goals that count kinds ("plate" for plate 1 … plate 6); default:
     #: the name without a trailing number
     category: str | None = None
+    #: a flat top that can carry another object (a plate, a saucer, a tray): `put X on` it works
+    #: when X's footprint fits on it and nothing rests there yet
+    flat_top: bool = False
 
     @field_validator("contents")
     @classmethod
@@ -186,8 +198,9 @@ class Robot(_Strict):
 
 
 class Rules(_Strict):
-    #: hanoi: only the top object of a stack moves, never a larger (rank) on a smaller
-    stacking: Literal["free", "hanoi"] = "free"
+    #: a stacking rule by name (`executive/hw/rules.py`): free, or hanoi — only the top object of a
+    #: stack moves, never a larger (rank) on a smaller
+    stacking: str = "free"
     #: at most this many objects may rest on one peg/placemat-like fixture (0 = unlimited)
     max_per_fixture: int = 0
 
@@ -197,15 +210,23 @@ class Settings(_Strict):
 
     fixtures: tuple[str, ...]
     each: tuple[str, ...]
+    #: kind → where it must lie relative to the anchor (the first kind), e.g. bowl = "on",
+    #: cup = "right of"; kinds not listed may lie anywhere on the fixture
+    layout: dict[str, Literal["on", "left of", "right of", "behind", "in front of"]] = Field(default_factory=dict)
 
 
 class Goal(_Strict):
     description: str = ""
     #: object → fixture it must end on/in
     on: dict[str, str] = Field(default_factory=dict)
-    #: a built-in recipe checked from the world's record of what happened (`hw/recipe.py`)
-    recipe: Literal["mushroom risotto"] | None = None
+    #: a recipe judged by the scenario's domain from the record of what happened (the kitchen's
+    #: `executive/domains/kitchen/recipes.py`)
+    recipe: str | None = None
     settings: Settings | None = None
+
+    def domain_fields(self) -> dict[str, str]:
+        """The goal fields a domain judges (set ones only): field → value."""
+        return {"recipe": self.recipe} if self.recipe is not None else {}
 
 
 class Scenario(_Strict):
@@ -218,23 +239,33 @@ class Scenario(_Strict):
     rules: Rules = Rules()
     goals: dict[str, Goal]
     default_goal: str
-    #: feature groups perception exposes: objects (where each is), grippers, robot (where it is)
-    #: kitchen: container contents, food states, stove, stirring; layout: relative placements on
-    #: placemats; rooms: which room the robot is in; doors: open/closed
-    features: tuple[Literal["objects", "grippers", "robot", "kitchen", "layout", "rooms", "doors"], ...] = (
-        "objects", "grippers", "robot")
+    #: feature groups perception exposes (GENERIC_GROUPS, plus those the domain adds, e.g. the
+    #: kitchen's `kitchen` and `doors`)
+    features: tuple[str, ...] = ("objects", "grippers", "robot")
     rooms: tuple[Room, ...] = ()
     waypoints: tuple[Waypoint, ...] = ()
+    #: the domain(s) this world belongs to: a built-in name (`kitchen`) or an importable module that
+    #: registers skills/state/features (see docs/architecture.md, "How to add a domain")
+    domain: tuple[str, ...] = ()
 
-    @field_validator("verbs")
+    @field_validator("domain", mode="before")
     @classmethod
-    def _verbs(cls, v: tuple[str, ...]) -> tuple[str, ...]:
-        for verb in v:
-            if verb not in VERBS:
-                raise ValueError(f"unknown verb '{verb}'; valid verbs: {', '.join(VERBS)}")
-        if "done" not in v:
-            raise ValueError("the verbs must include 'done' (how an instructor ends a demonstration)")
-        return v
+    def _domain(cls, v: object) -> object:
+        return (v,) if isinstance(v, str) else v
+
+    @model_validator(mode="after")
+    def _verbs_and_groups(self) -> "Scenario":
+        for verb in self.verbs:
+            if verb not in VERBS and not self.domain:
+                raise ValueError(f"verbs: unknown verb '{verb}'; valid verbs: {', '.join(VERBS)}"
+                                 " (a domain may add verbs: name it with domain = ...)")
+        if "done" not in self.verbs:
+            raise ValueError("verbs: the verbs must include 'done' (how an instructor ends a demonstration)")
+        for group in self.features:
+            if group not in GENERIC_GROUPS and not self.domain:
+                raise ValueError(f"features: unknown feature group '{group}'; valid: {', '.join(GENERIC_GROUPS)}"
+                                 " (a domain may add groups: name it with domain = ...)")
+        return self
 
     @model_validator(mode="after")
     def _references(self) -> "Scenario":
@@ -264,6 +295,10 @@ class Scenario(_Strict):
                 for kind in goal.settings.each:
                     if kind not in kinds:
                         raise ValueError(f"goals.{gname}.settings.each: no object of kind '{kind}'; kinds: {', '.join(sorted(kinds))}")
+                for kind in goal.settings.layout:
+                    if kind not in goal.settings.each[1:]:
+                        raise ValueError(f"goals.{gname}.settings.layout: '{kind}' is not one of the kinds placed"
+                                         f" relative to the anchor {goal.settings.each[0]}: {', '.join(goal.settings.each[1:])}")
             for obj, fix in goal.on.items():
                 if obj not in objects:
                     raise ValueError(f"goals.{gname}.on: unknown object '{obj}'; valid: {', '.join(objects)}")
@@ -307,8 +342,9 @@ class Scenario(_Strict):
         return [f.name for f in self.fixtures]
 
     def lexicon(self, subtasks: frozenset[str] = frozenset()) -> Lexicon:
+        verbs = tuple(v for v in VERBS if v in self.verbs) + tuple(v for v in self.verbs if v not in VERBS)
         return Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
-                       verbs=tuple(v for v in VERBS if v in self.verbs), subtasks=subtasks)
+                       verbs=verbs, subtasks=subtasks)
 
     def goal(self, name: str | None = None) -> Goal:
         key = name or self.default_goal

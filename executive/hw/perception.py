@@ -3,11 +3,11 @@
 What the robot "sees" is computed from poses (where each object rests), the grasp record (what
 each gripper holds) and the base pose (where the robot stands); it is never copied from what a
 skill intended. The opt-in misdetection noise is seeded so reliability tests repeat exactly.
+Feature groups a domain adds (the kitchen's contents, stoves, doors) come from the domain hook.
 """
 
 from __future__ import annotations
 
-from executive.hw import kitchen
 from executive.hw.world import HOME, World
 from executive.vocabulary import GRIPPERS, State
 
@@ -29,12 +29,14 @@ def robot_location(world: World) -> str:
     return f"at {at}"
 
 
-def perceive(world: World) -> State:
+def perceive(world: World, *, exact: bool = False) -> State:
+    """The State now. `exact`: without misdetection noise and without drawing from the world's
+    random generator (the executive's own checks must not change what a noisy run perceives)."""
     features: dict[str, str | bool | int] = {}
     groups = world.scenario.features
     if "objects" in groups:
         placement = true_placement(world)
-        if world.noise.misdetection > 0:
+        if world.noise.misdetection > 0 and not exact:
             fixtures = world.scenario.fixture_names
             for obj, where in placement.items():
                 if not where.endswith("gripper") and world.rng.random() < world.noise.misdetection:
@@ -50,14 +52,25 @@ def perceive(world: World) -> State:
     if "rooms" in groups:
         bx, by, _ = world.robot.base()
         features["robot room"] = world.scenario.room_of(bx, by)
-    if "kitchen" in groups and kitchen.active(world):
-        features.update(kitchen.features(world))
-    if "doors" in groups:
-        features.update(kitchen.door_features(world))
     if "layout" in groups:
         features.update(layout(world))
-    features.update(world.extra.get("features", {}))
+    if "stacks" in groups:
+        features.update(stacks(world))
+    for d in world.domains:
+        for group, report in d.features.items():
+            if group in groups:
+                features.update(report(world))
     return State(features)
+
+
+def stacks(world: World) -> dict[str, str]:
+    """`plate 1 carries` → `bowl 1` (or `nothing`) for every object with a flat top: what rests on it."""
+    tops = [name for name, ob in world.objects.items() if ob.spec.flat_top]
+    if not tops:
+        return {}
+    under = {o: world.resting_under(o) for o in world.objects}
+    return {f"{name} carries": ", ".join(sorted(o for o, u in under.items() if u == name)) or "nothing"
+            for name in tops}
 
 
 def layout(world: World) -> dict[str, str]:

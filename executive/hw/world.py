@@ -2,7 +2,13 @@
 
 The world is the only owner of PyBullet state. Skills ask it questions (what rests where, what is
 on top) and hand it motions to run; perception (`perception.py`) reads it into a State; undo
-restores a `Snapshot` taken before a step, exactly (poses to the bit, held objects, location, time).
+restores a `Snapshot` taken before a step, exactly (poses to the bit, held objects, location, time,
+and each domain's process state).
+
+A world family's own state (the kitchen's amounts, switches, doors) is not kept here: the
+scenario names its domain, and the domain hook (`domain.py`) gives the world a typed state, keeps
+it up to date with simulated time (`advance()`), judges the goal fields it owns and reports its
+perception features. Stacking rules are looked up by name (`rules.py`).
 """
 
 from __future__ import annotations
@@ -13,10 +19,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
-from executive.hw import kitchen
+from executive.hw import domain as domains
+from executive.hw import rules
 from executive.hw.bodies import FixtureBody, ObjectBody, build_fixture, build_object
 from executive.hw.pr2 import PR2
-from executive.scenario import Scenario
+from executive.scenario import Scenario, ScenarioError
 
 PHYSICS_DT = 1.0 / 240.0
 HOME = "home"
@@ -46,7 +53,7 @@ class Snapshot:
     held: dict[str, Held]
     robot_at: str | None
     sim_time: float
-    extra: dict = field(default_factory=dict)
+    domain_states: dict[str, object] = field(default_factory=dict)
 
 
 class World:
@@ -55,6 +62,11 @@ class World:
     def __init__(self, scenario: Scenario, *, initial: dict[str, str] | None = None, seed: int = 0,
                  noise: Noise | None = None, gui: bool = False, goal: str | None = None) -> None:
         self.scenario = scenario
+        self.domains = domains.load(scenario)
+        try:
+            self.stacking = rules.rule(scenario.rules.stacking)
+        except KeyError as exc:
+            raise ScenarioError(f"scenario {scenario.name}: rules.stacking: {exc.args[0]}") from exc
         self.goal_name = goal or scenario.default_goal
         scenario.goal(self.goal_name)  # validate early: an unknown goal is an input error
         self.noise = noise or Noise()
@@ -83,10 +95,14 @@ class World:
             self.objects[obj.name] = build_object(self.client, obj, (10.0 + i, 10.0, 1.0))
         self._place_initial(placement)
         self.sim_time = 0.0
-        self.extra: dict = {}  # scenario-specific symbolic state (kitchens: amounts, cooking…)
+        #: each domain's typed process state by domain name (snapshots deep-copy it)
+        self.domain_states: dict[str, object] = {}
         self.settle(120)
         self.sim_time = 0.0
-        kitchen.init(self)
+        for d in self.domains:
+            state = d.state(self)
+            if state is not None:
+                self.domain_states[d.name] = state
         self._body_names = {ob.body: name for name, ob in self.objects.items()}
         self._body_names.update({fb.body: name for name, fb in self.fixtures.items()})
 
@@ -110,9 +126,7 @@ class World:
         for obj, fix in placement.items():
             by_fixture.setdefault(fix, []).append(obj)
         for fix, objs in by_fixture.items():
-            if self.scenario.rules.stacking == "hanoi":
-                objs.sort(key=lambda o: -self.scenario.object(o).rank)  # larger below smaller
-            for obj in objs:
+            for obj in self.stacking.initial_order(self.scenario, objs):
                 spec = self.scenario.object(obj)
                 xy = spec.position if (spec.position is not None and spec.on == fix) else None
                 pos = self.rest_position(obj, fix, xy=xy)
@@ -168,6 +182,33 @@ class World:
             if math.hypot(opos[0] - pos[0], opos[1] - pos[1]) < 0.5 * max(self.objects[obj].footprint):
                 above.append(other)
         return above
+
+    def resting_under(self, obj: str, tol: float = 0.01) -> str | None:
+        """The object `obj` rests on directly: its bottom within `tol` of that object's top and its centre
+        over that object's footprint (a bowl on a plate); None when it rests on a fixture or is held."""
+        if self.holder_of(obj) is not None:
+            return None
+        pos = self.object_pose(obj)[0]
+        bottom = pos[2] - self.objects[obj].height / 2
+        for other, ob in self.objects.items():
+            if other == obj or self.holder_of(other) is not None:
+                continue
+            opos = self.object_pose(other)[0]
+            top = opos[2] + ob.height / 2
+            fx, fy = ob.footprint
+            if abs(bottom - top) <= tol and abs(pos[0] - opos[0]) <= fx / 2 and abs(pos[1] - opos[1]) <= fy / 2:
+                return other
+        return None
+
+    def resting_on_top(self, obj: str) -> list[str]:
+        """The objects resting directly on `obj`'s top (what a plate carries)."""
+        return sorted(o for o in self.objects if o != obj and self.resting_under(o) == obj)
+
+    def on_top_position(self, obj: str, ref: str) -> tuple[float, float, float]:
+        """Where `obj`'s centre goes to rest on the middle of `ref`'s flat top."""
+        rpos = self.object_pose(ref)[0]
+        top = rpos[2] + self.objects[ref].height / 2
+        return (float(rpos[0]), float(rpos[1]), float(top + self.objects[obj].height / 2 + 1e-4))
 
     def rest_position(self, obj: str, fixture: str, *, xy: tuple[float, float] | None = None,
                       ignore: set[str] = frozenset()) -> tuple[float, float, float]:
@@ -401,7 +442,7 @@ class World:
         n = p.getNumJoints(self.robot.body, physicsClientId=self.client)
         joints = tuple(p.getJointState(self.robot.body, j, physicsClientId=self.client)[0] for j in range(n))
         return Snapshot(bodies, joints, self.robot.base(), dict(self.held), self.robot_at, self.sim_time,
-                        _copy_extra(self.extra))
+                        {k: domains.copy_state(v) for k, v in self.domain_states.items()})
 
     def restore(self, snap: Snapshot) -> None:
         for body, (pos, orn) in snap.bodies.items():
@@ -414,8 +455,9 @@ class World:
         self.held = dict(snap.held)
         self.robot_at = snap.robot_at
         self.sim_time = snap.sim_time
-        self.extra = _copy_extra(snap.extra)
-        kitchen.show_doors(self)
+        self.domain_states = {k: domains.copy_state(v) for k, v in snap.domain_states.items()}
+        for d in self.domains:
+            d.restored(self)
 
     def poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
         """Every movable object's pose (for tests and physical-truth checks)."""
@@ -427,20 +469,22 @@ class World:
         physical world, place settings, and a recipe judged from the record of what happened."""
         goal = self.scenario.goal(self.goal_name)
         unmet = []
-        if goal.recipe is not None:
-            from executive.hw.recipe import recipe_unmet
-            unmet += recipe_unmet(self, goal.recipe)
+        for d in self.domains:  # goal fields a domain owns (a recipe), judged by that domain
+            for fieldname, judge in d.goals.items():
+                if fieldname in goal.domain_fields():
+                    unmet += judge(self, goal)
         if goal.settings is not None:
             unmet += self._settings_unmet(goal.settings)
         unmet += [f"{obj} is on {self.support(obj)}, not {fix}" for obj, fix in goal.on.items()
                  if self.support(obj) != fix]
-        if self.scenario.rules.stacking == "hanoi":
-            for fix in {f for f in goal.on.values()}:
-                st = self.stack(fix)
-                ranks = [self.scenario.object(o).rank for o in st]
-                if ranks != sorted(ranks, reverse=True):
-                    unmet.append(f"the stack on {fix} is not larger below smaller: {', '.join(st)}")
+        unmet += self.stacking.goal_unmet(self, goal)
         return unmet
+
+    # -- domain state ---------------------------------------------------------------------------------
+    def advance(self) -> None:
+        """Bring every domain's process state up to the current simulated time (before/after a step)."""
+        for d in self.domains:
+            d.advance(self)
 
     def _settings_unmet(self, settings) -> list[str]:
         unmet = []
@@ -450,6 +494,15 @@ class World:
                 n = sum(1 for o in here if self.objects[o].spec.kind == kind)
                 if n != 1:
                     unmet.append(f"{fixture} holds {n} {kind}{'s' if n != 1 else ''}, not 1")
+            anchor_kind = settings.each[0]
+            anchor = next((o for o in here if self.objects[o].spec.kind == anchor_kind), None)
+            for kind, relation in settings.layout.items():
+                item = next((o for o in here if self.objects[o].spec.kind == kind), None)
+                if item is None or anchor is None:
+                    continue  # already reported as a missing item
+                now = self.relation(item, anchor)
+                if now != f"{relation} {anchor}":
+                    unmet.append(f"{item} lies {now} on {fixture}, not {relation} {anchor}")
         return unmet
 
     def goal_reached(self) -> bool:
@@ -473,7 +526,3 @@ def _overlaps(spot: tuple[float, float], footprint: tuple[float, float], fb: Fix
     return abs(spot[0] - cx) < fb.half_x + footprint[0] / 2 + gap and \
         abs(spot[1] - cy) < fb.half_y + footprint[1] / 2 + gap
 
-
-def _copy_extra(extra: dict) -> dict:
-    import copy
-    return copy.deepcopy(extra)

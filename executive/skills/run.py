@@ -1,4 +1,4 @@
-"""Running one instruction as a skill: check, plan, step, verify, retry.
+"""Running one instruction as a skill: check, plan, step, verify, retry — and compare with the effects.
 
 Semantics (see docs/pre_postconditions.md):
 
@@ -9,34 +9,33 @@ Semantics (see docs/pre_postconditions.md):
 | motion stops part-way (collision, halt) | `failed` with the reason |
 | a postcondition is false and every precondition still holds | retry (re-plan, run again), up to `retries` |
 | a postcondition is false otherwise, or retries are used up | `failed` with the postcondition's reason |
-| every postcondition holds | `success` |
+| every postcondition holds | `success`; the State predicted from the effects is compared with perception, and every feature that differs is reported in `surprises` |
 """
 
 from __future__ import annotations
 
-import copy
+import logging
 
-from executive.hw import kitchen
+import executive.skills.library  # noqa: F401  (registers the generic basis behaviours)
+from executive.hw import domain as domains
 from executive.hw.motion import Motion, Unreachable
+from executive.hw.perception import perceive
 from executive.hw.world import World
-from executive.skills.catalog import spec_for
-from executive.skills.conditions import PREDICATES, Bound
-from executive.skills.impl import PLANNERS
+from executive.skills import effects
+from executive.skills.bound import Before, Bound
+from executive.skills.registry import GUARDS, PREDICATES, Skill, skill_for
 from executive.skills.spec import Condition, SkillSpec
-from executive.vocabulary import Instruction
+from executive.vocabulary import Instruction, Value
+
+log = logging.getLogger("executive.skills")
 
 
 def applies(cond: Condition, world: World) -> bool:
-    if cond.when is None:
-        return True
-    if cond.when == "move_required":
-        return world.scenario.robot.move_required
-    if cond.when.startswith("stacking:"):
-        return world.scenario.rules.stacking == cond.when.split(":", 1)[1]
-    raise ValueError(f"unknown condition guard '{cond.when}'")
+    """Whether a guarded condition is checked in this world (guards are looked up, never parsed)."""
+    return cond.when is None or GUARDS[cond.when](world)
 
 
-def failed_conditions(conds, bound: Bound) -> list[str]:
+def failed_conditions(conds: tuple[Condition, ...], bound: Bound) -> list[str]:
     reasons = []
     for cond in conds:
         if not applies(cond, bound.world):
@@ -48,8 +47,7 @@ def failed_conditions(conds, bound: Bound) -> list[str]:
 
 
 def bind(world: World, instruction: Instruction) -> Bound:
-    return Bound(world, object=instruction.obj, ref=instruction.ref, relation=instruction.relation,
-                 gripper=instruction.gripper, amount=instruction.amount)
+    return Bound.of(world, instruction)
 
 
 class SkillRun:
@@ -58,13 +56,17 @@ class SkillRun:
     def __init__(self, world: World, instruction: Instruction, *, retry_limit: int | None = None) -> None:
         self.world = world
         self.instruction = instruction
-        self.spec: SkillSpec = spec_for(instruction.verb)
+        self.skill: Skill = skill_for(instruction.verb)
+        self.spec: SkillSpec = self.skill.spec
         self.retry_limit = self.spec.retries if retry_limit is None else retry_limit
         self.bound = bind(world, instruction)
         self.status = "pending"  # pending | running | success | failed | refused
         self.reason: str | None = None
         self.retries = 0
         self.motion: Motion | None = None
+        #: what the effects predicted and perception did not show, after a success
+        self.predicted: dict[str, Value] = {}
+        self.surprises: list[str] = []
 
     @property
     def final(self) -> bool:
@@ -75,14 +77,13 @@ class SkillRun:
         return failed_conditions(self.spec.preconditions, self.bound)
 
     def start(self) -> str:
-        kitchen.sync(self.world)
+        self.world.advance()
         reasons = self.check()
         if reasons:
             self.status, self.reason = "refused", reasons[0]
             return self.status
-        self.bound.before = {"time": self.world.sim_time,
-                             "contents": copy.deepcopy(kitchen.state(self.world)["contents"])
-                             if kitchen.active(self.world) else {}}
+        self.bound.before = Before(self.world.sim_time, perceive(self.world, exact=True),
+                                   {name: domains.copy_state(s) for name, s in self.world.domain_states.items()})
         try:
             self.motion = self._plan()
         except Unreachable as exc:
@@ -92,13 +93,10 @@ class SkillRun:
         return self.status
 
     def _plan(self) -> Motion:
-        planner = PLANNERS[self.spec.verb]
-        if self.spec.verb == "pick up":
-            slip = self.world.noise.grasp_failure > 0 and self.world.rng.random() < self.world.noise.grasp_failure
-            if self.instruction.gripper is None:
-                self.bound.gripper = None  # choose afresh on every attempt
-            return planner(self.bound, slip=slip)
-        return planner(self.bound)
+        # roles a planner binds are chosen afresh on every attempt (another arm after a slip)
+        self.bound.gripper = self.instruction.gripper
+        self.bound.support = None
+        return self.skill.planner(self.bound)
 
     def step(self) -> str:
         """Advance one motion slice; verify and maybe retry when the motion ends."""
@@ -107,13 +105,14 @@ class SkillRun:
         assert self.motion is not None
         if not self.motion.step():
             return self.status
-        kitchen.sync(self.world)  # food cooked while the robot moved or waited; the pan may have moved
+        self.world.advance()  # a domain's process caught up with the time the motion took
         if not self.motion.ok:
             self.status, self.reason = "failed", self.motion.reason
             return self.status
         post = failed_conditions(self.spec.postconditions, self.bound)
         if not post:
             self.status = "success"
+            self._compare_effects()
             return self.status
         if self.retries < self.retry_limit and not self.check():
             self.retries += 1
@@ -126,10 +125,17 @@ class SkillRun:
         self.status, self.reason = "failed", post[0] + tried
         return self.status
 
+    def _compare_effects(self) -> None:
+        before = self.bound.start.state
+        self.predicted = effects.predict(self.skill, self.bound, before)
+        self.surprises = effects.surprises(self.predicted, perceive(self.world, exact=True))
+        for s in self.surprises:
+            log.warning("%s: %s", self.instruction.text, s)
+
     def halt(self) -> None:
         if self.motion is not None:
             self.motion.halt()
-            kitchen.sync(self.world)
+            self.world.advance()
         if not self.final:
             self.status, self.reason = "failed", "halted"
 

@@ -1,22 +1,44 @@
 """Declarative skill descriptions: roles, preconditions, expected effects, postconditions as data.
 
-Kept apart from the implementations (SkiROS2 style) so that conditions can be checked, printed
-(`executive skills`) or used to predict a step's outcome without running the simulator.
-Each condition names a predicate in `conditions.PREDICATES` and the roles it applies to; the
-predicate returns a human-readable reason when it is false.
+A `SkillSpec` is what a basis behaviour promises, apart from how it moves (SkiROS2 style): it can
+be checked, printed (`executive skills`, docs/pre_postconditions.md) and used to predict a step's
+outcome without running the simulator. Each `Condition` names a predicate registered with
+`executive.skills.registry` and the roles it reads; the predicate returns a human-readable reason
+when it is false. `registry.skill()` binds a spec to its planner and checks, at import, that every
+predicate, guard and role it names exists.
 """
 
 from __future__ import annotations
 
+import string
 from dataclasses import dataclass, field
+
+from executive.vocabulary import Value
+
+#: the roles an instruction binds (object, relation, ref, amount, gripper) plus those a planner binds
+#: while it plans: `gripper` once an arm is chosen, `support` — the surface an object will rest on
+ROLES: tuple[str, ...] = ("object", "relation", "ref", "amount", "gripper", "support")
+
+
+def placeholders(template: str) -> set[str]:
+    """The `{role}` names a text template uses."""
+    return {name for _, name, _, _ in string.Formatter().parse(template) if name}
+
+
+def fill(template: str, bindings: dict[str, str | None]) -> str | None:
+    """The template with its roles filled in, or None when one of them is unbound."""
+    names = placeholders(template)
+    if any(bindings.get(n) is None for n in names):
+        return None
+    return template.format(**{n: bindings[n] for n in names})
 
 
 @dataclass(frozen=True)
 class Condition:
-    predicate: str  # key into conditions.PREDICATES
+    predicate: str  # a name registered with registry.predicate
     roles: tuple[str, ...] = ()  # which bound roles it tests: object, ref, gripper, relation, amount
     text: str = ""  # how it reads to a person: "the robot is at {object}"
-    #: only checked when the scenario says so (e.g. "move_required", "stacking:hanoi")
+    #: only checked when this guard (registry.guard) holds for the world, e.g. "move_required"
     when: str | None = None
 
     def describe(self, bindings: dict[str, str | None]) -> str:
@@ -25,10 +47,24 @@ class Condition:
 
 @dataclass(frozen=True)
 class Effect:
-    """An expected change of one State feature: `feature` and `value` are templates over roles."""
+    """An expected change of one State feature: `feature` (and a text `value`) are templates over roles.
+
+    After a successful step the executive predicts the State from the effects and compares the
+    prediction with perception (`skills/effects.py`); an effect whose roles are unbound, or whose
+    feature this world does not perceive, predicts nothing.
+    """
 
     feature: str
-    value: str
+    value: Value
+
+    def predict(self, bindings: dict[str, str | None]) -> tuple[str, Value] | None:
+        feature = fill(self.feature, bindings)
+        if feature is None:
+            return None
+        if isinstance(self.value, str):
+            value = fill(self.value, bindings)
+            return None if value is None else (feature, value)
+        return feature, self.value
 
 
 @dataclass(frozen=True)
@@ -42,6 +78,9 @@ class SkillSpec:
     #: retries when a postcondition fails while the preconditions still hold
     retries: int = 3
     optional_roles: tuple[str, ...] = field(default_factory=tuple)
+    #: effects a template cannot say (amounts poured, food cooked): a sentence; the skill's
+    #: `predict` function computes them
+    computed_effects: str = ""
 
     def table(self) -> str:
         """The spec as a small text table (for `executive skills` and docs)."""
@@ -53,4 +92,6 @@ class SkillSpec:
                 lines.append(f"  {title:<5} {c.predicate}({', '.join(c.roles)}): {c.text}{when}")
         for e in self.effects:
             lines.append(f"  effect {e.feature} := {e.value}")
+        if self.computed_effects:
+            lines.append(f"  effect {self.computed_effects}")
         return "\n".join(lines)

@@ -1,0 +1,194 @@
+"""The kitchen's predicates: containers, amounts, utensils, chopping, stoves and doors."""
+
+from __future__ import annotations
+
+from executive.domains.kitchen.state import NAME, KitchenState, active, pour_quantities, state
+from executive.hw.world import World
+from executive.skills.bound import Bound, Verdict
+from executive.skills.registry import predicate
+
+OK: Verdict = (True, "")
+
+
+def _containers(world: World) -> list[str]:
+    """The containers one pours into or stirs: those that start empty (sauce pan, bowl)."""
+    return [o.name for o in world.scenario.objects if o.container and not o.contents]
+
+
+@predicate
+def is_container(b: Bound) -> Verdict:
+    world, name = b.world, b.reference
+    if name in world.objects and world.objects[name].spec.container:
+        return OK
+    return False, f"{name} is not something to pour into; containers: {', '.join(_containers(world))}"
+
+
+@predicate
+def pours_from(b: Bound) -> Verdict:
+    world = b.world
+    if not world.objects[b.obj].spec.container:
+        return False, f"{b.object} holds nothing to pour"
+    try:
+        pour_quantities(world, b.obj, b.amount or "all")
+    except ValueError as exc:
+        return False, str(exc)
+    return OK
+
+
+def _holding_kind(b: Bound, kind: str, verb: str) -> Verdict:
+    world = b.world
+    if any(world.objects[h.obj].spec.kind == kind for h in world.held.values()):
+        return OK
+    held = [h.obj for h in world.held.values()]
+    now = f"it holds {', '.join(held)}" if held else "both grippers are empty"
+    return False, f"{verb} needs the {kind} in a gripper ({now}); pick up the {kind} first"
+
+
+@predicate
+def holding_spoon(b: Bound) -> Verdict:
+    return _holding_kind(b, "spoon", "stirring")
+
+
+@predicate
+def holding_knife(b: Bound) -> Verdict:
+    return _holding_kind(b, "knife", "chopping")
+
+
+@predicate
+def stirrable(b: Bound) -> Verdict:
+    world = b.world
+    if b.object in world.objects and world.objects[b.obj].spec.container:
+        return OK
+    return False, f"{b.object} is not something to stir; stir a container: {', '.join(_containers(world))}"
+
+
+@predicate
+def choppable(b: Bound) -> Verdict:
+    world = b.world
+    if b.object in world.objects and world.objects[b.obj].spec.choppable:
+        return OK
+    names = [o.name for o in world.scenario.objects if o.choppable]
+    return False, f"{b.object} is not something to chop; choppable: {', '.join(names)}"
+
+
+@predicate
+def on_cutting_board(b: Bound) -> Verdict:
+    world = b.world
+    where = world.support(b.obj)
+    if where in world.fixtures and world.fixtures[where].spec.kind == "board":
+        return OK
+    boards = [n for n, f in world.fixtures.items() if f.spec.kind == "board"]
+    return False, f"{b.object} must be on the {boards[0] if boards else 'cutting board'} to chop it (it is on {where})"
+
+
+def _food(b: Bound) -> list[str]:
+    return [i for i, q in state(b.world).contents[b.obj].items() if q > 0]
+
+
+@predicate
+def not_chopped(b: Bound) -> Verdict:
+    have = _food(b)
+    if not have:
+        return False, f"{b.object} is empty: there is nothing to chop"
+    if all(state(b.world).chopped.get(i) for i in have):
+        return False, f"the {', '.join(have)} {'is' if len(have) == 1 else 'are'} already chopped"
+    return OK
+
+
+@predicate
+def was_chopped(b: Bound) -> Verdict:
+    have = _food(b)
+    if have and all(state(b.world).chopped.get(i) for i in have):
+        return OK
+    return False, f"{b.object} did not get chopped"
+
+
+@predicate
+def was_stirred(b: Bound) -> Verdict:
+    if state(b.world).stirred.get(b.obj):
+        return OK
+    return False, f"{b.object} did not get stirred"
+
+
+@predicate
+def amount_moved(b: Bound) -> Verdict:
+    """The source lost exactly what the target gained (per ingredient), and something moved."""
+    src, dst = b.obj, b.reference
+    before_state = b.start.domain.get(NAME)
+    before = before_state.contents if isinstance(before_state, KitchenState) else {}
+    now = state(b.world).contents
+    moved = False
+    for ingredient in set(before.get(src, {})) | set(now[src]):
+        lost = before.get(src, {}).get(ingredient, 0) - now[src].get(ingredient, 0)
+        gained = now[dst].get(ingredient, 0) - before.get(dst, {}).get(ingredient, 0)
+        if lost != gained:
+            return False, f"{ingredient}: {src} lost {lost} tbsp but {dst} gained {gained} tbsp"
+        moved = moved or lost > 0
+    return OK if moved else (False, f"nothing was poured from {src} into {dst}")
+
+
+# -- stoves and doors ------------------------------------------------------------------------------------
+@predicate
+def switchable(b: Bound) -> Verdict:
+    world = b.world
+    names = list(state(world).switches) if active(world) else []
+    if b.object in names:
+        return OK
+    return False, f"{b.object} cannot be turned on or off; things to switch: {', '.join(names) or 'none here'}"
+
+
+def _switch_is(b: Bound, on: bool) -> bool:
+    return state(b.world).switches.get(b.obj) is on
+
+
+@predicate
+def is_off(b: Bound) -> Verdict:
+    return OK if _switch_is(b, False) else (False, f"the {b.object} is already on")
+
+
+@predicate
+def is_on(b: Bound) -> Verdict:
+    return OK if _switch_is(b, True) else (False, f"the {b.object} is already off")
+
+
+@predicate
+def switched_on(b: Bound) -> Verdict:
+    return OK if _switch_is(b, True) else (False, f"the {b.object} did not turn on")
+
+
+@predicate
+def switched_off(b: Bound) -> Verdict:
+    return OK if _switch_is(b, False) else (False, f"the {b.object} did not turn off")
+
+
+@predicate
+def openable(b: Bound) -> Verdict:
+    world = b.world
+    names = list(state(world).doors) if active(world) else []
+    if b.object in names:
+        return OK
+    return False, f"{b.object} has no door to open or close; doors: {', '.join(names) or 'none here'}"
+
+
+def _door_is(b: Bound, is_open: bool) -> bool:
+    return state(b.world).doors.get(b.obj) is is_open
+
+
+@predicate
+def is_closed(b: Bound) -> Verdict:
+    return OK if _door_is(b, False) else (False, f"the {b.object} is already open")
+
+
+@predicate
+def is_open(b: Bound) -> Verdict:
+    return OK if _door_is(b, True) else (False, f"the {b.object} is already closed")
+
+
+@predicate
+def door_opened(b: Bound) -> Verdict:
+    return OK if _door_is(b, True) else (False, f"the {b.object} did not open")
+
+
+@predicate
+def door_closed(b: Bound) -> Verdict:
+    return OK if _door_is(b, False) else (False, f"the {b.object} did not close")

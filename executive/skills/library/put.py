@@ -1,0 +1,101 @@
+"""`put X on|in Y`, `put X down`, `put X left of|right of Y`: place a held object.
+
+Y may be a fixture (a table, a bin, a placemat), or an object with a flat top that can carry X
+(a bowl on a plate, a cup on a saucer): X then rests on Y's top, within Y's footprint, checked
+physically after the release. Relative placement puts X beside Y on Y's surface, in that
+surface's frame.
+"""
+
+from __future__ import annotations
+
+from executive.hw.motion import Motion, Unreachable, place_motion
+from executive.skills import predicates  # noqa: F401  (registers the predicates this spec names)
+from executive.skills.bound import Bound
+from executive.skills.registry import skill
+from executive.skills.spec import Condition as C
+from executive.skills.spec import Effect as E
+from executive.skills.spec import SkillSpec
+
+PUT = SkillSpec(
+    verb="put", roles=("object", "relation", "ref"),
+    summary=("place a held object on/in a fixture, on an object with a flat top, down where it is, or"
+             " left/right of a reference"),
+    preconditions=(
+        C("holding", ("object",), "the robot holds {object}"),
+        C("not_onto_self", ("object", "ref"), "{ref} is not {object} itself"),
+        C("accepts", ("ref", "relation"), "{ref} takes things {relation} it (an object: it has a flat top,"
+          " nothing on it, and {object} fits on it)"),
+        C("ref_on_surface", ("ref", "relation"), "for left of / right of: {ref} rests on a surface"),
+        C("at_ref", ("ref",), "the robot is at {ref}", when="move_required"),
+        C("not_larger_on_smaller", ("object", "ref"), "{object} is not larger than the top of {ref}",
+          when="stacking:hanoi"),
+    ),
+    effects=(E("{object}", "{support}"), E("{gripper}", "empty")),
+    postconditions=(C("object_rests_on_ref", ("object", "relation", "ref"),
+                      "{object} rests {relation} {ref} (on an object: on its top, within its footprint)"),
+                    C("object_beside_ref", ("object", "relation", "ref"),
+                      "for left of / right of: {object} lies {relation} {ref} on the same surface, in its frame")),
+    retries=2,
+)
+
+
+def put_target(b: Bound) -> tuple[tuple[float, float, float], str]:
+    """Where the object's centre goes and what it will rest on (a fixture, or the object carrying it)."""
+    world, obj = b.world, b.obj
+    if b.relation == "down":
+        support = surface_in_front(b)
+        return world.rest_position(obj, support), support
+    ref = b.reference
+    if ref in world.fixtures:
+        return world.rest_position(obj, ref), ref
+    if b.relation == "on" and ref in world.objects:
+        return world.on_top_position(obj, ref), ref
+    if b.relation in ("left of", "right of") and ref in world.objects:
+        try:
+            return world.beside_position(obj, ref, b.relation), world.support(ref)
+        except ValueError as exc:
+            raise Unreachable(str(exc)) from exc
+    raise Unreachable(f"cannot put {obj} {b.relation} {ref} in this world")
+
+
+def surface_in_front(b: Bound) -> str:
+    """The fixture below the held object's current position, else the robot's table."""
+    world = b.world
+    pos = world.object_pose(b.obj)[0]
+    best = None
+    for name, fb in world.fixtures.items():
+        if fb.contains_xy(pos[0], pos[1], 0.02) and fb.top < pos[2] and "on" in fb.spec.accepts:
+            if best is None or fb.top > world.fixtures[best].top:
+                best = name
+    if best is None:
+        # the held object hangs over the robot: put it down on what the robot works at
+        at = world.robot_at
+        if at is not None and at in world.objects and world.holder_of(at) is None:
+            at = world.support(at)
+        if at is not None and at in world.fixtures and "on" in world.fixtures[at].spec.accepts:
+            return at
+        raise Unreachable(f"there is no surface under {b.object} to put it down on; say where: put {b.object} on …")
+    return best
+
+
+@skill(PUT)
+def plan_put(b: Bound) -> Motion:
+    world, obj = b.world, b.obj
+    arm = world.holder_of(obj)
+    if arm is None:
+        raise Unreachable(f"the robot is not holding {obj}")
+    b.gripper = f"{arm} gripper"
+    target, support = put_target(b)
+    # what perception will report it on: the fixture under a carrying object's stack
+    b.support = world.support(support) if support in world.objects else support
+    if support in world.objects or b.relation in ("left of", "right of") or \
+            world.fixtures[support].spec.kind in ("peg", "bin"):
+        return place_motion(world, arm, target, support)
+    # an open surface: the first free place the arm can reach
+    first: Unreachable | None = None
+    for spot in [target, *world.rest_candidates(obj, support)[1:]]:
+        try:
+            return place_motion(world, arm, spot, support)
+        except Unreachable as exc:
+            first = first or exc
+    raise first or Unreachable(f"no free place on {support} for {obj}")
