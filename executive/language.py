@@ -111,7 +111,7 @@ class Lexicon:
 
 def _split_verb(text: str, allowed: tuple[str, ...]) -> tuple[str, str]:
     words = text.split(" ")
-    candidates = sorted(set(VERBS) | set(VERB_SYNONYMS), key=lambda v: -len(v))
+    candidates = sorted(set(VERBS) | set(VERB_SYNONYMS) | set(allowed), key=lambda v: -len(v))
     for cand in candidates:
         n = len(cand.split(" "))
         if " ".join(words[:n]) == cand:
@@ -271,7 +271,8 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
         return Instruction("wait", amount=parse_duration(rest))
     if verb in ("stir", "chop", "turn on", "turn off", "open", "close"):
         return Instruction(verb, obj(rest, "object"))
-    raise LanguageError(f"unsupported verb '{verb}'")  # pragma: no cover - VERBS is exhaustive
+    # a verb a domain added (its skill binds at most an object): `VERB` or `VERB OBJECT`
+    return Instruction(verb, obj(rest, "object")) if rest else Instruction(verb)
 
 
 def _split_relation(rest: str, relations: tuple[str, ...]) -> tuple[str, str, str] | None:

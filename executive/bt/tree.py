@@ -22,7 +22,7 @@ from py_trees.common import Status
 
 from executive.bt.leaves import NAMESPACE, InstructionSource, IsVerb, Outcome, SkillLeaf
 from executive.hw.world import World
-from executive.skills.catalog import SKILLS
+from executive.skills.catalog import SKILLS, load_for
 from executive.vocabulary import Instruction
 
 _ids = itertools.count()
@@ -50,9 +50,7 @@ def build_tree(world: World, *, slices_per_tick: int = 1, source: py_trees.behav
     namespace = namespace or new_namespace()
     source = source or InstructionSource(namespace=namespace)
     branches = []
-    for verb in world.scenario.verbs:
-        if verb not in SKILLS:
-            continue
+    for verb in (skill.verb for skill in load_for(world.scenario)):  # a verb without a skill: ScenarioError
         branch = py_trees.composites.Sequence(verb, memory=True, children=[
             IsVerb(verb, namespace=namespace),
             SkillLeaf(verb, world, slices_per_tick=slices_per_tick, namespace=namespace)])

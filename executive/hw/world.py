@@ -211,7 +211,7 @@ class World:
         return (float(rpos[0]), float(rpos[1]), float(top + self.objects[obj].height / 2 + 1e-4))
 
     def rest_position(self, obj: str, fixture: str, *, xy: tuple[float, float] | None = None,
-                      ignore: set[str] = frozenset()) -> tuple[float, float, float]:
+                      ignore: frozenset[str] | set[str] = frozenset()) -> tuple[float, float, float]:
         """Where `obj` would come to rest when put on/in `fixture` (stacks on pegs, slots in bins)."""
         fb = self.fixtures[fixture]
         ob = self.objects[obj]
@@ -400,7 +400,7 @@ class World:
             return f"{'left of' if left > 0 else 'right of'} {ref}"
         return f"{'behind' if fwd > 0 else 'in front of'} {ref}"
 
-    def obstacle_bodies(self, exclude: set[str] = frozenset()) -> list[int]:
+    def obstacle_bodies(self, exclude: frozenset[str] | set[str] = frozenset()) -> list[int]:
         bodies = [fb.body for n, fb in self.fixtures.items() if n not in exclude]
         bodies += [ob.body for n, ob in self.objects.items() if n not in exclude and self.holder_of(n) is None]
         return bodies

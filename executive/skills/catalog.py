@@ -9,7 +9,9 @@ from __future__ import annotations
 from executive.hw import domain as domains
 from executive.scenario import Scenario, ScenarioError
 from executive.skills import run
-from executive.skills.registry import SKILLS, Skill, SkillSpec, spec_for
+from executive.skills.registry import SKILLS, Skill, spec_for
+from executive.skills.spec import SkillSpec
+from executive.vocabulary import VERBS
 
 __all__ = ["SKILLS", "Skill", "SkillSpec", "spec_for", "load_for", "load_all", "markdown"]
 
@@ -25,15 +27,16 @@ def load_for(scenario: Scenario) -> list[Skill]:
 
 
 def load_all() -> dict[str, Skill]:
-    """Every built-in domain loaded: the whole catalogue (for `executive skills` without a world)."""
+    """Every built-in domain loaded: the whole catalogue (for `executive skills` without a world),
+    in the language's verb order, then any verbs extensions added."""
     for name in domains.builtin_names():
         domains.load_named(name)
-    return SKILLS
+    order = {v: i for i, v in enumerate(VERBS)}
+    return {v: SKILLS[v] for v in sorted(SKILLS, key=lambda v: (order.get(v, len(order)), v))}
 
 
 def markdown() -> str:
     """Every skill's semantics table (docs/pre_postconditions.md is this, regenerated)."""
-    load_all()
     doc = run.__doc__ or ""
     out = ["# Basis behaviours: roles, preconditions, effects, postconditions", "",
            "Generated from the skill registry (`executive/skills/library/*.py`, `executive/domains/*/skills/*.py`)"
@@ -44,7 +47,7 @@ def markdown() -> str:
            "station or X lies in the arms' work zone from where it stands. Effects are templates over the roles "
            "(`gripper` and `support` are bound by the planner: the arm chosen, the surface the object will rest on); "
            "an effect on a feature the world does not perceive predicts nothing.", ""]
-    for skill in SKILLS.values():
+    for skill in load_all().values():
         spec = skill.spec
         roles = ", ".join(spec.roles) or "—"
         if spec.optional_roles:

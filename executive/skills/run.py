@@ -74,6 +74,8 @@ class SkillRun:
 
     def check(self) -> list[str]:
         """Reasons why the preconditions do not hold now (empty: they hold)."""
+        if "object" in self.spec.roles and self.bound.object is None:
+            return [f"'{self.spec.verb}' needs an object: {self.spec.verb} OBJECT"]
         return failed_conditions(self.spec.preconditions, self.bound)
 
     def start(self) -> str:

@@ -4,7 +4,7 @@ import copy
 
 import numpy as np
 
-from executive.hw import kitchen as K
+from executive.domains.kitchen import state as K
 from executive.hw.perception import perceive
 
 from kitchen_helpers import run_script
@@ -14,7 +14,7 @@ def assert_refused_untouched(session, world, text, *needles):
     poses, state = world.poses(), perceive(world)
     arms = {a: world.robot.arm_q(a).copy() for a in world.robot.ARMS}
     base, held, time = world.robot.base(), dict(world.held), world.sim_time
-    extra = copy.deepcopy(world.extra)
+    extra = copy.deepcopy(world.domain_states)
     bad = session.measures.bad
     result = session.command(text)
     assert result.status == "refused", (text, result)
@@ -22,7 +22,7 @@ def assert_refused_untouched(session, world, text, *needles):
         assert needle in result.reason, result.reason
     after = world.poses()
     assert all(np.allclose(poses[n][0], after[n][0], atol=1e-9) for n in poses)
-    assert perceive(world) == state and world.extra == extra and world.held == held
+    assert perceive(world) == state and world.domain_states == extra and world.held == held
     assert all(np.allclose(world.robot.arm_q(a), q) for a, q in arms.items())
     assert world.robot.base() == base and world.sim_time == time
     assert session.measures.bad == bad + 1 and session.steps[-1].result == "refused"

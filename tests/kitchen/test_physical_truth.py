@@ -4,7 +4,7 @@ import math
 
 import pybullet as p
 
-from executive.hw import kitchen as K
+from executive.domains.kitchen import state as K
 from executive.hw.perception import perceive
 
 from kitchen_helpers import run_script

@@ -2,7 +2,7 @@
 
 import pytest
 
-from executive.hw import kitchen as K
+from executive.domains.kitchen import state as K
 from executive.hw.perception import perceive
 from executive.hw.world import World
 from studies import risotto
@@ -55,13 +55,13 @@ def test_undo_restores_amounts_cooking_and_the_record(kitchen):
     script = risotto.warm_oil() + risotto.chop("mushrooms") + risotto.add_chopped("mushrooms")[:3]
     session, results = run_script(kitchen, script, "risotto")
     assert all(r.status == "success" for r in results)
-    log_len = len(K.state(kitchen)["log"])
+    log_len = len(K.state(kitchen).log)
     before = perceive(kitchen)
     assert before["sauce pan mushrooms"] == "2 cup" and before["mushrooms state"] == "cooking"
     assert session.command("wait 5 min").status == "success"
     assert perceive(kitchen)["mushrooms state"] == "cooked"
     assert session.command("undo").status == "undone"
-    assert perceive(kitchen) == before and len(K.state(kitchen)["log"]) == log_len
+    assert perceive(kitchen) == before and len(K.state(kitchen).log) == log_len
     assert session.command("undo").status == "undone"  # the pour itself
     assert perceive(kitchen)["sauce pan mushrooms"] == "none"
     assert K.amount(kitchen, "mushrooms", "mushrooms") == 32
