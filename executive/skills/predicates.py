@@ -12,6 +12,7 @@ import math
 
 from executive.hw.perception import robot_location
 from executive.hw.world import World
+from executive.language import duration_seconds
 from executive.skills.bound import Bound, Verdict
 from executive.skills.registry import guard, predicate
 
@@ -114,6 +115,15 @@ def object_held_by_gripper(b: Bound) -> Verdict:
     if arm is not None and (b.arm is None or arm == b.arm):
         return OK
     return False, f"the grasp failed: {b.object} is not in the {b.gripper or 'gripper'}"
+
+
+@predicate
+def carries_nothing(b: Bound) -> Verdict:
+    """A plate with a bowl on it is not picked up from under the bowl."""
+    above = b.world.resting_on_top(b.obj)
+    if not above:
+        return OK
+    return False, f"{', '.join(above)} {'rests' if len(above) == 1 else 'rest'} on {b.object}; pick that up first"
 
 
 # -- stacking rule -------------------------------------------------------------------------------------
@@ -247,7 +257,6 @@ def object_beside_ref(b: Bound) -> Verdict:
 # -- time ---------------------------------------------------------------------------------------------
 @predicate
 def time_passed(b: Bound) -> Verdict:
-    from executive.language import duration_seconds
     want = duration_seconds(b.quantity)
     waited = b.world.sim_time - b.start.time
     if waited >= want - 1e-6:

@@ -8,7 +8,7 @@ from collections.abc import Iterator
 from executive.hw.motion import Motion, Unreachable, route_motion
 from executive.hw.navigation import pose_clear
 from executive.hw.world import World
-from executive.skills import predicates  # noqa: F401  (registers the predicates this spec names)
+import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
 from executive.skills.spec import Condition as C

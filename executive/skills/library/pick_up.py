@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from executive.hw.motion import Motion, Unreachable, pick_motion
-from executive.skills import predicates  # noqa: F401  (registers the predicates this spec names)
+import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
 from executive.skills.spec import Condition as C
@@ -18,6 +18,7 @@ PICK_UP = SkillSpec(
         C("at_object", ("object",), "the robot is at {object}", when="move_required"),
         C("gripper_free", ("gripper",), "a gripper is free"),
         C("top_of_stack", ("object",), "nothing is on top of {object}", when="stacking:hanoi"),
+        C("carries_nothing", ("object",), "nothing rests on {object}'s top"),
     ),
     effects=(E("{object}", "{gripper}"), E("{gripper}", "{object}")),
     postconditions=(C("object_held_by_gripper", ("object", "gripper"), "{object} is in the {gripper}"),),

@@ -9,7 +9,7 @@ surface's frame.
 from __future__ import annotations
 
 from executive.hw.motion import Motion, Unreachable, place_motion
-from executive.skills import predicates  # noqa: F401  (registers the predicates this spec names)
+import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
 from executive.skills.spec import Condition as C

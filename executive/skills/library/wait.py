@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from executive.hw.motion import Motion, wait_motion
 from executive.language import duration_seconds
-from executive.skills import predicates  # noqa: F401  (registers the predicates this spec names)
+import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
 from executive.skills.spec import Condition as C

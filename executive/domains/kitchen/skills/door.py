@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from executive.domains.kitchen import predicates  # noqa: F401  (registers the predicates this spec names)
+import executive.domains.kitchen.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.domains.kitchen.skills.common import press
 from executive.domains.kitchen.state import set_door
 from executive.hw.motion import Motion
-from executive.skills import predicates as generic  # noqa: F401
+import executive.skills.predicates  # noqa: F401  (registers the generic predicates this spec names)
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
 from executive.skills.spec import Condition as C
