@@ -14,11 +14,10 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
-from executive.hw import kitchen
 from executive.hw.world import World
 from executive.scenario import Scenario
 from executive.skills.catalog import spec_for
-from executive.skills.conditions import Bound
+from executive.skills.bound import Bound
 from executive.skills.run import failed_conditions
 from executive.vocabulary import GRIPPERS, PUT_RELATIONS
 
@@ -119,8 +118,7 @@ def choices(world: World, scenario: Scenario, verb: str | None, words: list[str]
     shape = SHAPES[verb]
     if len(words) > len(shape):
         raise ChoiceError(f"'{verb}' takes at most {len(shape)} words after it, got {len(words)}: {words}")
-    if kitchen.active(world):
-        kitchen.sync(world)
+    world.advance()  # a domain's process state (cooking) up to now
     roles: dict[str, str] = {}
     text = [verb]
     for slot, word in zip(shape, words):

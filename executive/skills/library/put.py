@@ -44,6 +44,9 @@ def put_target(b: Bound) -> tuple[tuple[float, float, float], str]:
     world, obj = b.world, b.obj
     if b.relation == "down":
         support = surface_in_front(b)
+        parent = world.fixtures[support].spec.on
+        if parent and not world.rest_candidates(obj, support, 1) and world.rest_candidates(obj, parent, 1):
+            support = parent  # a full board: down beside it, not on top of what lies there
         return world.rest_position(obj, support), support
     ref = b.reference
     if ref in world.fixtures:
@@ -86,11 +89,12 @@ def plan_put(b: Bound) -> Motion:
         raise Unreachable(f"the robot is not holding {obj}")
     b.gripper = f"{arm} gripper"
     target, support = put_target(b)
-    # what perception will report it on: the fixture under a carrying object's stack
+    # what perception will report it on, and what the motion sets it down over: the fixture under
+    # a carrying object's stack (the motion allows the objects of that stack under the target)
     b.support = world.support(support) if support in world.objects else support
     if support in world.objects or b.relation in ("left of", "right of") or \
             world.fixtures[support].spec.kind in ("peg", "bin"):
-        return place_motion(world, arm, target, support)
+        return place_motion(world, arm, target, b.support)
     # an open surface: the first free place the arm can reach
     first: Unreachable | None = None
     for spot in [target, *world.rest_candidates(obj, support)[1:]]:
