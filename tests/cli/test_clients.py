@@ -20,7 +20,7 @@ import pytest
 from cli_helpers import executive
 from daemon_helpers import DaemonProcess, free_endpoint
 
-from executive.session.hanoi_codes import initial_for, study_script_lines
+from executive.session.hanoi_codes import initial_for
 
 pytestmark = [pytest.mark.daemon, pytest.mark.slow]
 
@@ -30,17 +30,6 @@ FINISH = ["move to blue disk", "pick up blue disk", "move to right peg", "put bl
 #: LLM: the study's two demonstrations from here disagree, so the learned diagram asks (ambiguous)
 LLM = initial_for("LLM")
 ANSWER = "fetch_put(blue disk, right peg)"  # the shortest way on
-
-
-@pytest.fixture(scope="module")
-def taught(tmp_path_factory):
-    """A library taught the 20 study demonstrations of section 6.1.4, learned (with fetch_put)."""
-    lib = tmp_path_factory.mktemp("taught") / "lib"
-    script = lib.parent / "study.jsonl"
-    script.write_text("\n".join(study_script_lines()) + "\n")
-    executive("demonstrate", "hanoi", "--script", script, library=lib, check=True, timeout=600)
-    executive("learn", "hanoi", library=lib, check=True)
-    return lib
 
 
 @pytest.fixture
