@@ -65,7 +65,7 @@ def workspace_bounds(world) -> tuple[np.ndarray, np.ndarray]:
     return np.min(np.array(lows), axis=0), np.max(np.array(highs), axis=0)
 
 
-def top_view(world, width: int = 320, height: int = 240, fov_deg: float = 40.0) -> np.ndarray:
+def top_view(world, width: int = 320, height: int = 240, fov_deg: float = 20.0) -> np.ndarray:
     """The workspace seen from straight above, turned so that the robot's home heading points up the
     picture (the robot at the bottom, its left on the left), framed to hold everything."""
     lo, hi = workspace_bounds(world)

@@ -268,11 +268,11 @@ code{background:#eee;padding:0 .2rem}
 </style></head><body>
 <h1 id="title"></h1>
 <div id="bar">
-<button id="first" title="first step (Home)">&#x23EE;</button>
+<button id="first" title="first step (Home)">|&#x25C0; first</button>
 <button id="prev" title="previous step (←)">&#x25C0; back</button>
 <input id="slider" type="range" min="0" value="0" aria-label="step">
 <button id="next" title="next step (→)">forward &#x25B6;</button>
-<button id="last" title="the end (End)">&#x23ED;</button>
+<button id="last" title="the end (End)">end &#x25B6;|</button>
 <span id="where"></span>
 </div>
 <div id="step"></div>
@@ -327,8 +327,9 @@ $('prev').onclick = () => show(i - 1); $('next').onclick = () => show(i + 1);
 $('slider').oninput = e => show(+e.target.value);
 document.addEventListener('keydown', e => { if (e.key === 'ArrowLeft') show(i - 1); else if (e.key === 'ArrowRight') show(i + 1);
   else if (e.key === 'Home') show(0); else if (e.key === 'End') show(F.length - 1); });
-const start = F.findIndex(f => '#' + f.frame === location.hash);
-show(start >= 0 ? start : 0);
+const fromHash = () => { const k = F.findIndex(f => '#' + f.frame === location.hash); return k >= 0 ? k : null; };
+window.addEventListener('hashchange', () => { const k = fromHash(); if (k !== null && k !== i) show(k); });
+show(fromHash() ?? 0);
 </script></body></html>
 """
 
