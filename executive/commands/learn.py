@@ -10,6 +10,8 @@ from executive.session.learning import NothingToLearn, learn_task
 def register(sub) -> None:
     p = sub.add_parser("learn", help="learn the task's influence diagram from every stored demonstration")
     p.add_argument("task")
+    p.add_argument("--include-failed", action="store_true",
+                   help="also learn from demonstrations that did not reach the goal (left out by default)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=run)
 
@@ -17,7 +19,7 @@ def register(sub) -> None:
 def run(args) -> int:
     library = open_library(args)
     try:
-        report = learn_task(library, args.task)
+        report = learn_task(library, args.task, include_failed=args.include_failed)
     except NothingToLearn as exc:
         raise InputError(str(exc)) from exc
     finally:

@@ -7,13 +7,17 @@ from executive.errors import InputError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("library", help="list the library; `library stats TASK`; `library rename OLD NEW`",
+    p = sub.add_parser("library", help="list the library; `library stats TASK`; `library rename OLD NEW`;"
+                                       " `library withdraw ID`",
                        description="With no action: list records. `stats TASK`: instances per action-series length in"
                                    " the task's demonstrations (seed Figure 4.3). `rename OLD NEW`: rename a subtask"
-                                   " everywhere (its diagram versions and every task that calls it).")
-    p.add_argument("action", nargs="*", metavar="ACTION", help="stats TASK | rename OLD NEW")
+                                   " everywhere (its diagram versions and every task that calls it). `withdraw ID`:"
+                                   " take a correction back (ids from `library --kind correction`); it is kept,"
+                                   " marked withdrawn, and the task is relearned without it.")
+    p.add_argument("action", nargs="*", metavar="ACTION", help="stats TASK | rename OLD NEW | withdraw ID")
     p.add_argument("--task", help="only this task's records")
-    p.add_argument("--kind", choices=("demonstration", "execution", "diagram"), help="only records of this kind")
+    p.add_argument("--kind", choices=("demonstration", "execution", "diagram", "correction"),
+                   help="only records of this kind")
     p.add_argument("--json", action="store_true", help="one JSON object per record; its fields: README.md, section JSON outputs")
     p.set_defaults(func=run)
 
@@ -25,8 +29,10 @@ def run(args) -> int:
             return stats(args, rest[0])
         if verb == "rename" and len(rest) == 2:
             return rename(args, *rest)
+        if verb == "withdraw" and len(rest) == 1:
+            return withdraw(args, rest[0])
         raise InputError(f"unknown library action {' '.join(args.action)!r}; valid: `library stats TASK`,"
-                         " `library rename OLD NEW`, or no action to list records")
+                         " `library rename OLD NEW`, `library withdraw ID`, or no action to list records")
     library = open_library(args)
     try:
         infos = library.records(task=args.task, kind=args.kind)
@@ -42,6 +48,13 @@ def run(args) -> int:
                 s = info.summary
                 extra = f"  bad {info.bad}, undo {info.undo}" + (
                     f", goal {'reached' if s.get('goal_reached') else 'not reached'}" if "goal_reached" in s else "")
+                if info.failed:
+                    state = "FAILED (not learned from)"
+            elif info.kind == "correction":
+                s = info.summary
+                state = "WITHDRAWN" if s.get("withdrawn") else "in force"
+                extra = f"  {s.get('text')!r}" + (f" instead of {s.get('replaces')!r}" if s.get("replaces") else
+                                                  " (answered help)") + f" in {s.get('execution')}"
             elif info.kind == "execution":
                 extra = f"  outcome {info.summary.get('outcome', '?')}"
             elif info.kind == "diagram":
@@ -111,4 +124,29 @@ def rename(args, old: str, new: str) -> int:
     finally:
         library.close()
     print(f"renamed {old} to {new}" + (f" in {', '.join(sorted(set(touched)))}" if touched else ""))
+    return 0
+
+
+def withdraw(args, cid: str) -> int:
+    """Take a correction back, then relearn its task without it, so the next run no longer follows it."""
+    from executive.session.learning import NothingToLearn, learn_task
+
+    library = open_library(args)
+    try:
+        try:
+            found = library.withdraw_correction(cid)
+        except ValueError as exc:
+            raise InputError(str(exc)) from exc
+        try:
+            report = learn_task(library, found.task)
+            relearned = f"; relearned {found.task} v{report.version} without it"
+            version = report.version
+        except NothingToLearn:
+            relearned, version = f"; {found.task} has no demonstrations to relearn from", None
+    finally:
+        library.close()
+    if args.json:
+        emit({"id": found.id, "task": found.task, "text": found.text, "withdrawn": True, "version": version})
+    else:
+        print(f"withdrew {found.id} ({found.text!r}, {found.task}){relearned}")
     return 0

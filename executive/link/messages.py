@@ -59,10 +59,10 @@ Name = Annotated[str, AfterValidator(check_text)]
 Instructor = Annotated[str, AfterValidator(_instructor)]
 
 Value = Union[str, bool, int]
-FeedbackKind = Literal["ack", "progress", "success", "error", "help", "done", "suggestions"]
+FeedbackKind = Literal["ack", "progress", "success", "error", "help", "done", "suggestions", "learned"]
 Mode = Literal["teach", "autonomous", "paused", "idle"]
 
-FEEDBACK_KINDS: tuple[str, ...] = ("ack", "progress", "success", "error", "help", "done", "suggestions")
+FEEDBACK_KINDS: tuple[str, ...] = ("ack", "progress", "success", "error", "help", "done", "suggestions", "learned")
 MODES: tuple[str, ...] = ("teach", "autonomous", "paused", "idle")
 
 

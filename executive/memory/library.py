@@ -11,13 +11,14 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from executive.memory import diagrams, records
+from executive.memory import corrections, diagrams, records
+from executive.memory.corrections import Correction
 from executive.memory.errors import choose
 from executive.memory.models import Record, RecordInfo
 from executive.memory.store import StallHook, Store
 from executive.vocabulary import Step
 
-LISTING_KINDS: tuple[str, ...] = (*records.RECORD_KINDS, "diagram")
+LISTING_KINDS: tuple[str, ...] = (*records.RECORD_KINDS, "diagram", "correction")
 
 
 class Library:
@@ -79,15 +80,17 @@ class Library:
         records.finish(self._store, rid, summary)
 
     def records(self, task: str | None = None, kind: str | None = None) -> list[RecordInfo]:
-        """Every record and one row per (diagram, instructor), oldest first."""
+        """Every record, one row per (diagram, instructor) and one per correction, oldest first."""
         if kind is not None and kind not in LISTING_KINDS:
             raise choose("record kind", kind, LISTING_KINDS)
         with self._store.read() as conn:
             rows: list[RecordInfo] = []
-            if kind != "diagram":
+            if kind in (None, *records.RECORD_KINDS):
                 rows += records.infos(conn, task, kind)
             if kind in (None, "diagram"):
                 rows += diagrams.infos(conn, task)
+            if kind in (None, "correction"):
+                rows += [c.info() for c in corrections.listing(conn, task)]
         return sorted(rows, key=lambda r: (r.created, r.id))
 
     def record(self, rid: str) -> Record:
@@ -98,6 +101,16 @@ class Library:
 
     def executions(self, task: str | None = None, complete_only: bool = False) -> list[Record]:
         return records.full_records(self._store, task, "execution", complete_only)
+
+    def corrections(self, task: str | None = None, *, include_withdrawn: bool = False) -> list[Correction]:
+        """Corrections given during autonomous runs, oldest first; withdrawn ones only if asked."""
+        with self._store.read() as conn:
+            found = corrections.listing(conn, task)
+        return found if include_withdrawn else [c for c in found if c.active]
+
+    def withdraw_correction(self, cid: str, *, by: str | None = None) -> Correction:
+        """Takes a correction back (kept, marked withdrawn; learning leaves it out). Returns it, marked."""
+        return corrections.withdraw(self._store, cid, by)
 
     def dropped_steps(self, rid: str) -> list[Step]:
         """Steps withdrawn by undo, in the order they were withdrawn, with result 'undone'.

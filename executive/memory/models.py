@@ -12,7 +12,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from executive.vocabulary import Step, Value
 
-RecordKind = Literal["demonstration", "execution", "diagram"]
+RecordKind = Literal["demonstration", "execution", "diagram", "correction"]
 
 
 class RecordInfo(BaseModel):
@@ -34,8 +34,9 @@ class RecordInfo(BaseModel):
     bad: int = 0  # stored steps refused as bad commands (the seed's measure); included in `steps`
 
     def protocol_json(self) -> dict[str, Any]:
-        """The subset PROTOCOL.md promises for `library --json`; nothing more, so it stays stable."""
-        return {
+        """The subset PROTOCOL.md promises for `library --json`, plus per-kind extensions
+        (docs/protocol.md): a demonstration's `failed`, a correction's `text`/`withdrawn`/`execution`."""
+        out: dict[str, Any] = {
             "id": self.id,
             "kind": self.kind,
             "task": self.task,
@@ -43,6 +44,17 @@ class RecordInfo(BaseModel):
             "steps": self.steps,
             "complete": self.complete,
         }
+        if self.kind == "demonstration":
+            out["failed"] = self.failed
+        elif self.kind == "correction":
+            out.update({k: self.summary.get(k) for k in ("text", "replaces", "execution", "withdrawn")})
+        return out
+
+    @property
+    def failed(self) -> bool:
+        """A finished demonstration whose world did not reach the goal: kept, never learned from
+        unless asked (`executive learn --include-failed`)."""
+        return self.kind == "demonstration" and self.complete and self.summary.get("goal_reached") is False
 
 
 class Record(BaseModel):
@@ -104,6 +116,10 @@ class Record(BaseModel):
     @property
     def bad(self) -> int:
         return self.info.bad
+
+    @property
+    def failed(self) -> bool:
+        return self.info.failed
 
     @property
     def learnable_steps(self) -> list[Step]:

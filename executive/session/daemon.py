@@ -27,6 +27,7 @@ from executive.memory import Library, LibraryError, LibraryUnavailable
 from executive.scenario import Scenario, ScenarioError
 from executive.session.execution import ExecutionSession
 from executive.session.learning import NothingToLearn, load_policy, saver, subtask_library
+from executive.session.online import OnlineLearner
 from executive.session.teaching import TeachingSession
 
 log = logging.getLogger("executive.daemon")
@@ -97,6 +98,7 @@ class Daemon:
         self._after_stall: list = []  # interrupts accepted during a stall, applied once it is over
         self._signals = None
         library.guard(self._library_stalled, self._library_resumed, busy_timeout=0.1)
+        self.learner = OnlineLearner(library)  # relearns in the background after demonstrations and corrections
         self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
                                queries={name: self._asker(name) for name in ("view", "vocabulary", "choices", "library")})
         self.publish_state()
@@ -300,7 +302,11 @@ class Daemon:
             return Verdict.accept(ref)
         if action == "finish":
             summary = self.teach.finish()
-            self.feedback("success", rid, f"demonstration {rid} finished", {"record": rid, **summary})
+            self.feedback("success", rid, f"demonstration {rid} finished" +
+                          ("" if summary["goal_reached"] else " (goal not reached: kept, marked failed, not learned"
+                                                              " from)"), {"record": rid, **summary})
+            if summary["goal_reached"]:
+                self.learner.request(self.teach.task, self.teach.instructor, "demonstration", rid)
             self.teach = None
             return Verdict.accept(rid)  # type: ignore[arg-type]
         if action == "select":
@@ -336,6 +342,9 @@ class Daemon:
         try:
             policy = load_policy(self.library, task, instructor=req.instructor)
         except NothingToLearn as exc:
+            if self.learner.pending(task):
+                return Verdict.reject(f"the robot is still learning {task} from what it was just taught; execute"
+                                      " again after the `learned` feedback")
             return Verdict.reject(str(exc))
         try:
             self._replace_world(req.initial)
@@ -350,7 +359,8 @@ class Daemon:
                                     on_diagram_update=saver(self.library, task, policy, req.instructor), slices_per_tick=1,
                                     meta={"source": "zenoh", "initial": req.initial, "seed": self.seed})
         self.run.start()
-        self.feedback("ack", ref, f"autonomous run of {task} started", {"record": self.run.record_id, "task": task})
+        self.feedback("ack", ref, f"autonomous run of {task} started", {"record": self.run.record_id, "task": task,
+                                                                        "version": self._version(task, req.instructor)})
         return Verdict.accept(ref)
 
     def _on_correction(self, req) -> Verdict:
@@ -369,6 +379,7 @@ class Daemon:
         understood = parse_option(req.text, self.scenario.lexicon()).text  # the canonical form applied
         self.feedback("ack", ref, f"ack: correction {understood}",
                       {"correction": understood, "instructor": req.instructor, "run": self.run_ref})
+        self.learner.request(self.run.task, req.instructor, "correction", self.run.record_id)
         return Verdict.accept(ref)
 
     def _on_interrupt(self, req) -> Verdict:
@@ -461,6 +472,16 @@ class Daemon:
                                                                       "tasks": touched})
             return {"ok": True, "renamed": {"old": old, "new": new}, "tasks": touched}
         return {"ok": False, "error": f"library query action {action!r} is unknown; valid: list, rename"}
+
+    def _version(self, task: str, instructor: str | None) -> int | None:
+        """The diagram version a run of `task` decides with (as load_policy picks it)."""
+        versions = [v["version"] for v in self.library.diagram_versions(task) if v["instructor"] == instructor]
+        return max(versions, default=None)
+
+    def _poll_learning(self) -> None:
+        """Store what the background learner finished and announce it (`learned`); start the next job."""
+        for msg in self.learner.poll():
+            self.feedback(msg["kind"], None, msg["text"], msg["data"])
 
     def _run_ended(self) -> None:
         assert self.run is not None
@@ -599,6 +620,7 @@ class Daemon:
                 time.sleep(0)  # let the Zenoh thread take the GIL and send the verdict first
                 self._state_due = False
                 self.publish_state()
+            self._poll_learning()
             try:
                 moved = self.tick()
             except LibraryUnavailable as exc:  # only given up when shutting down; the write was rolled back
@@ -619,6 +641,8 @@ class Daemon:
     def close(self) -> None:
         if self.run is not None and not self.run.finished:
             self.run.stop()
+        for msg in self.learner.close():
+            self.feedback(msg["kind"], None, msg["text"], msg["data"])
         self.link.close()
         while True:  # callers still waiting get an answer
             try:

@@ -4,6 +4,12 @@ Used by `executive execute` (in-process, as fast as it can; a help request ends 
 `needs_help`) and by the daemon (ticked on its clock; a help request waits for a correction).
 Every Step is written to the library when it ends; help requests, corrections and interrupts are
 events of the execution record, so a run can be replayed and inspected afterwards.
+
+Corrections cannot hurt: one is checked like an instruction (parsed, then the preconditions of
+the step it asks for, in the world it would run in) before anything changes, and a refused one
+changes no diagram and stores nothing. A policy that brings the robot back to a state it was in
+and makes the same choice there again would loop forever (it decides from the State alone), so
+`LoopGuard` turns that choice into a help request with reason `loop` at the first revisit.
 """
 
 from __future__ import annotations
@@ -19,11 +25,47 @@ from executive.bt.tree import Runner, new_namespace
 from executive.decision.policy import Choice, Frame
 from executive.hw.perception import perceive, true_placement
 from executive.hw.world import Snapshot, World
-from executive.language import LanguageError, parse_option
+from executive.language import LanguageError, parse, parse_option
 from executive.memory import Library
 from executive.session.learning import frames_to_json
 from executive.session.poses import record_pose
-from executive.vocabulary import Step
+from executive.skills.run import SkillRun
+from executive.vocabulary import Reason, Step, SubtaskCall
+
+LOOP = Reason.LOOP  # help reason: a state revisited with the same choice within one run
+
+
+def state_key(state) -> tuple:
+    return tuple(sorted(dict(state).items()))
+
+
+class LoopGuard:
+    """The policy as the Decide node sees it, plus memory of (state, call stack, choice) within one run.
+
+    The policy decides from the State and the stack alone, so the same choice in a state already
+    seen with the same stack repeats forever: that revisit becomes a `loop` help request (its
+    option is the repeated choice). `forget()` after a correction, since the policy changed.
+    """
+
+    def __init__(self, policy) -> None:
+        self.policy = policy
+        self.seen: set[tuple] = set()
+
+    def __getattr__(self, name):
+        return getattr(self.policy, name)
+
+    def forget(self) -> None:
+        self.seen.clear()
+
+    def decide(self, state, stack: list[Frame]) -> Choice:
+        choice = self.policy.decide(state, stack)
+        if choice.kind != "choice" or choice.action not in ("instruction", "call"):
+            return choice
+        key = (state_key(state), tuple(stack), choice.text)
+        if key in self.seen:
+            return Choice(LOOP, options=(choice.text,), diagram=choice.diagram, utilities=dict(choice.utilities))
+        self.seen.add(key)
+        return choice
 
 Notify = Callable[[str, str, dict], None]  # (feedback kind, text, data)
 
@@ -60,7 +102,8 @@ class ExecutionSession:
         self.on_diagram_update = on_diagram_update
         self.meta = meta or {}
         namespace = new_namespace()
-        self.decide = Decide(policy, world.scenario.lexicon(), namespace=namespace, on_help=self._on_help)
+        self.guard = LoopGuard(policy)
+        self.decide = Decide(self.guard, world.scenario.lexicon(), namespace=namespace, on_help=self._on_help)
         self.runner = Runner(world, slices_per_tick=slices_per_tick, source=self.decide, namespace=namespace)
         self.result = RunResult()
         self.steps: list[Step] = []
@@ -100,8 +143,13 @@ class ExecutionSession:
         data = {"reason": choice.kind, "options": list(choice.options), "diagram": choice.diagram,
                 "state": self._help_state, "choices": choices, "depth": len(stack)}
         self._event("help", data)
-        text = ("ambiguous: the best options tie: " + ", ".join(choice.options)) if choice.kind == "ambiguous" \
-            else "unknown state: no demonstration covers this state"
+        if choice.kind == "ambiguous":
+            text = "ambiguous: the best options tie: " + ", ".join(choice.options)
+        elif choice.kind == LOOP:
+            text = (f"loop: back in a state already visited, about to repeat '{choice.options[0]}'; what now?"
+                    if choice.options else "loop: the subtask calls go round in a cycle; what now?")
+        else:
+            text = "unknown state: no demonstration covers this state"
         self.notify("help", text, data)
         if not self.wait_for_help:
             self._finish("needs_help", choice.kind, list(choice.options))
@@ -176,7 +224,12 @@ class ExecutionSession:
                 return str(exc).strip("'\"")
         if self.waiting:
             state, stack = self._help_state or {}, self._help_stack or list(self.decide.stack)
-            changed = self.policy.correct(state, stack, text, None)
+            refused = self._refusal(text, state, stack)
+            if refused:
+                return refused
+            repeated = self.decide.help.options if self.decide.help is not None and self.decide.help.kind == LOOP \
+                else ()
+            changed = self.policy.correct(state, stack, text, repeated[0] if repeated else None)
             self._event("correction", {"text": text, "instructor": instructor, "answers": "help", "state": state,
                                        "stack": frames_to_json(stack)})
             self.decide.give_answer(text)
@@ -185,20 +238,18 @@ class ExecutionSession:
             halted = self.runner.paused and last is not None and last.reason == "halted"
             if self.runner.busy() or halted:
                 # the step in motion (or halted by a pause) is the one being replaced
-                if not halted:
-                    self.runner.halt()
                 base = self._pending
                 wrong = self.decide.bb.instruction.text
-                self.runner.bb.outcome = None
             elif self.taken:
-                base = self.taken.pop()
+                base = self.taken[-1]
                 wrong = base.step.instruction
-                if self.library is not None and self.record_id is not None:
-                    self.library.drop_last_step(self.record_id)
-                self.steps.remove(base.step)
             else:
                 return "nothing to correct yet: the robot has not taken a step"
             assert base is not None
+            refused = self._refusal_at(base, text)
+            if refused:
+                return refused
+            self._take_back(base)
             self.world.restore(base.snapshot)
             self.decide.stack = list(base.stack)
             self.decide.bb.finished = False
@@ -209,10 +260,68 @@ class ExecutionSession:
             self.runner.root.stop(Status.INVALID)
         if self.result.outcome == "needs_help":
             self.result = RunResult()
+        self.guard.forget()  # the policy changed: what it chose before says nothing about a loop now
         for name in changed:
             if self.on_diagram_update is not None:
                 self.on_diagram_update(name, self.policy.diagrams[name])
         return None
+
+    # -- checking a correction before it is accepted -----------------------------------------------
+    def _first_instruction(self, text: str, state: dict, stack: list[Frame]):
+        """The primitive a correction asks for first: itself, or a called subtask's first step (None
+        when that subtask's diagram cannot say here; then there is nothing to check in advance)."""
+        option = parse_option(text, self.world.scenario.lexicon())
+        if not isinstance(option, SubtaskCall):
+            return option
+        stack = [*stack, self.policy.frame_for_call(option.text, stack)]
+        for _ in range(16):
+            choice = self.policy.decide(state, stack)
+            if choice.kind != "choice" or choice.action in ("return", "finish"):
+                return None
+            if choice.action == "call":
+                stack.append(self.policy.frame_for_call(choice.text, stack))
+                continue
+            return parse(choice.text, self.world.scenario.lexicon())
+        return None
+
+    def _refusal(self, text: str, state: dict, stack: list[Frame]) -> str | None:
+        """Why `text` cannot run in the live world now (None: it can), as an instruction would be refused."""
+        try:
+            instruction = self._first_instruction(text, state, stack)
+        except (KeyError, ValueError, LanguageError) as exc:
+            return str(exc).strip("'\"")
+        if instruction is None or instruction.verb == "done":
+            return None
+        reason = self.runner.unsupported(instruction)
+        if reason:
+            return reason
+        reasons = SkillRun(self.world, instruction).check()
+        if reasons:
+            first = f" (its first step '{instruction.text}')" if instruction.text != text else ""
+            return f"correction '{text}' refused{first}: {reasons[0]}"
+        return None
+
+    def _refusal_at(self, base: _Taken, text: str) -> str | None:
+        """As `_refusal`, in the world as it was before the step being replaced; the world is put back."""
+        now = self.world.snapshot()
+        self.world.restore(base.snapshot)
+        try:
+            return self._refusal(text, base.state, base.stack)
+        finally:
+            self.world.restore(now)
+
+    def _take_back(self, base: _Taken) -> None:
+        """Withdraw the step being replaced: halt it if it is in motion, else drop it from the record."""
+        if base is self._pending:
+            last = self.runner.outcome()
+            if not (self.runner.paused and last is not None and last.reason == "halted"):
+                self.runner.halt()
+            self.runner.bb.outcome = None
+            return
+        self.taken.pop()
+        if self.library is not None and self.record_id is not None:
+            self.library.drop_last_step(self.record_id)
+        self.steps.remove(base.step)
 
     def pause(self) -> None:
         self.runner.pause()

@@ -46,13 +46,16 @@ class LearnReport:
                 "hidden": list(self.policy.hidden), "instructors": self.instructors}
 
 
-def demonstrations(library: Library, task: str) -> list[dict]:
+def demonstrations(library: Library, task: str, *, include_failed: bool = False) -> list[dict]:
     """Complete demonstrations as the learner takes them: executed (state, instruction) steps.
 
     A step run inside a selected subtask (`parent` set) is represented by its call, once.
+    Demonstrations that did not reach the goal are left out unless `include_failed`.
     """
     demos = []
     for record in library.demonstrations(task, complete_only=True):
+        if record.failed and not include_failed:
+            continue
         steps: list[tuple[dict, str]] = []
         inside = False
         for step in record.steps:
@@ -71,12 +74,8 @@ def demonstrations(library: Library, task: str) -> list[dict]:
 
 
 def corrections(library: Library, task: str) -> list[dict]:
-    out = []
-    for record in library.executions(task):
-        for event in record.events:
-            if event["kind"] == "correction" and event["data"].get("state") is not None:
-                out.append(event["data"])
-    return out
+    """The corrections still in force (withdrawn ones are left out), oldest first."""
+    return [c.data for c in library.corrections(task) if c.data.get("state") is not None]
 
 
 def frames_from_json(frames: list[dict] | None) -> list[Frame]:
@@ -151,7 +150,8 @@ def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None
             policy.rename(name, old)
 
 
-def learn_task(library: Library, task: str, *, instructors: bool | list[str] = True) -> LearnReport:
+def learn_task(library: Library, task: str, *, instructors: bool | list[str] = True,
+               include_failed: bool = False) -> LearnReport:
     """Learn the task's shared policy (and, with `instructors`, every instructor's own, or those
     listed) from everything the library holds, and store each as a new version.
 
@@ -159,8 +159,9 @@ def learn_task(library: Library, task: str, *, instructors: bool | list[str] = T
     cached in memory by the demonstrations' content and shared by the shared policy and every
     instructor's, so a relearn in the same process after one more demonstration costs one
     segmentation and the diagrams' searches (see docs/decision.md, "Learning speed").
+    Demonstrations that did not reach the goal are left out unless `include_failed`.
     """
-    demos = demonstrations(library, task)
+    demos = demonstrations(library, task, include_failed=include_failed)
     if not demos:
         known = ", ".join(library.tasks()) or "none"
         raise NothingToLearn(f"no complete demonstrations of task '{task}' in the library (tasks with records: {known});"

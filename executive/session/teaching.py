@@ -9,7 +9,7 @@ made the robot act, `bad` = commands refused (unknown words, failed precondition
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from executive.bt.tree import Runner
 from executive.decision.policy import Action, Frame, Policy, resolve
@@ -68,6 +68,7 @@ class _Selected:
     policy: Policy
     stack: list[Frame]
     call: str
+    seen: set = field(default_factory=set)  # (state, stack, choice) already taken: a revisit is a loop
 
 
 class TeachingSession:
@@ -257,6 +258,12 @@ class TeachingSession:
             if self.matcher is not None:
                 self.matcher.reset()
             return CommandResult(sel.call, "success")
+        key = (tuple(sorted(state.to_dict().items())), tuple(sel.stack), choice.text)
+        if key in sel.seen:  # the subtask decides from the State alone: it would repeat this forever
+            self._selected = None
+            return CommandResult(sel.call, "failed", f"loop: {sel.call} came back to a state it was in and would"
+                                 f" repeat '{choice.text}'; continue with instructions (or undo)")
+        sel.seen.add(key)
         instruction = parse(choice.text, self.world.scenario.lexicon())
         result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
         if result.status == "refused":

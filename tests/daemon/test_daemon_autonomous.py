@@ -187,7 +187,9 @@ def test_known_subtask_is_offered_and_selected_during_a_demonstration(taught_lib
     finally:
         d.close()
     from executive.session.learning import demonstrations
-    demo = [x for x in demonstrations(Library(lib), "hanoi") if x["instructor"] == "p30"][0]
+    # one disk moved, then Finished: the goal was not reached, so the record is kept but not learned from
+    assert not [x for x in demonstrations(Library(lib), "hanoi") if x["instructor"] == "p30"]
+    demo = [x for x in demonstrations(Library(lib), "hanoi", include_failed=True) if x["instructor"] == "p30"][0]
     texts = [t for _, t in demo["steps"]]
     assert texts == ["move to blue disk", "pick up blue disk", "move to right peg", "fetch_put(blue disk, right peg)", "done"]
     record = [r for r in Library(lib).demonstrations("hanoi") if r.instructor == "p30"][0]

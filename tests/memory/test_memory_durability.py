@@ -83,7 +83,8 @@ def test_sigkilled_writer_keeps_every_committed_step(tmp_path):
         assert rec.initial_state == {"blue disk": "left peg"}
         assert rec.steps[-1].state_after == {"i": len(stored)}
         assert lib.records()[0].protocol_json() == {"id": rid, "kind": "demonstration", "task": "hanoi",
-                                                    "instructor": "p01", "steps": len(stored), "complete": False}
+                                                    "instructor": "p01", "steps": len(stored), "complete": False,
+                                                    "failed": False}
         # the library stays writable after the crash and ids keep counting
         assert lib.start_record("demonstration", "hanoi") == "demo-000002"
 

@@ -135,7 +135,7 @@ def test_listing_filters_and_protocol_json(lib):
     assert [r.id for r in lib.records(kind="execution")] == [c]
     assert [r.id for r in lib.records(task="risotto")] == [b]
     assert everything[0].protocol_json() == {"id": a, "kind": "demonstration", "task": "hanoi",
-                                             "instructor": "p01", "steps": 1, "complete": True}
+                                             "instructor": "p01", "steps": 1, "complete": True, "failed": False}
     assert everything[1].protocol_json()["complete"] is False
     assert everything[3].protocol_json() == {"id": "diag-hanoi-v1", "kind": "diagram", "task": "hanoi",
                                              "instructor": "p01", "steps": 0, "complete": True}
