@@ -574,6 +574,10 @@ class Daemon:
                               {"instruction": session.running})
             elif result is not None:
                 self._report(self.current_ref, result)
+                if result.reason and result.reason.startswith("loop:"):  # a selected subtask would repeat forever
+                    self.feedback("help", self.current_ref, result.reason,
+                                  {"reason": "loop", "options": [], "choices": [], "state": perceive(self.world).to_dict(),
+                                   "diagram": result.text, "depth": 2})
                 self.current_ref = None
                 if session is self.teach and result.status == "success" and result.step is not None:
                     offers = session.suggestions()

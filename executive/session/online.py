@@ -49,6 +49,7 @@ class _Job:
     fixes: list[dict]
     reuse: list[HierarchicalPolicy] | None
     previous: object | None  # the task's current shared policy, whose subtask names are kept
+    used: frozenset[str] = frozenset()  # ids of the corrections replayed
 
 
 @dataclass
@@ -61,6 +62,7 @@ class Learned:
     parts: dict[str, str]  # subtask name -> its diagram
     own: str | None  # the instructor's own policy, if they have demonstrations
     corrections: int
+    used: frozenset[str] = frozenset()
 
 
 def _keep_names(policy: HierarchicalPolicy, previous) -> None:
@@ -90,7 +92,7 @@ def learn_job(job: _Job) -> Learned:
         _keep_names(mine, job.previous)
         learning._replay(mine, [f for f in job.fixes if f.get("instructor") == req.instructor])
         own = mine.to_json()
-    return Learned(req, policy.to_json(), meta, parts, own, applied)
+    return Learned(req, policy.to_json(), meta, parts, own, applied, job.used)
 
 
 class OnlineLearner:
@@ -124,7 +126,12 @@ class OnlineLearner:
             req, fut = self._running
             self._running = None
             try:
-                out.append(self._store(fut.result()))
+                result = fut.result()
+                withdrawn = result.used - {c.id for c in self.library.corrections(req.task)}
+                if withdrawn:  # taken back while the job ran: learn again rather than store it
+                    self._waiting.setdefault((req.task, req.instructor), req)
+                else:
+                    out.append(self._store(result))
             except Exception as exc:  # a learner failure must not take the daemon down
                 log.exception("on-line learning of %s failed", req.task)
                 out.append({"kind": "error", "text": f"learning {req.task} failed: {type(exc).__name__}: {exc}",
@@ -149,8 +156,9 @@ class OnlineLearner:
             previous = learning.load_policy(self.library, req.task)
         except learning.NothingToLearn:
             previous = None
-        return _Job(req, demos, learning.corrections(self.library, req.task),
-                    learning.other_subtasks(self.library, req.task) or None, previous)
+        fixes = [c for c in self.library.corrections(req.task) if c.data.get("state") is not None]
+        return _Job(req, demos, [c.data for c in fixes], learning.other_subtasks(self.library, req.task) or None,
+                    previous, frozenset(c.id for c in fixes))
 
     def _store(self, result: Learned) -> dict:
         req = result.request

@@ -34,15 +34,19 @@ def test_taught_over_zenoh_the_next_run_uses_what_was_learned(tmp_path):
     try:
         c = d.client()
         fb = c.feedback()
+        announcements = d.client().feedback()  # a second client: the teacher consumes c's feedback
         v = c.execute("hanoi", None, timeout=30)
         assert not v["ok"] and "no diagram" in v["error"]  # nothing taught yet
         teacher = Instructor(c, lambda _text: None)
         for line in lines:
             teacher.teach(line)
-        announced = [m for m in fb.drain() if m["kind"] == "learned"]  # what arrived while teaching
+        announced = []
         while not announced or announced[-1]["data"]["demonstrations"] < len(lines):
-            announced.append(fb.wait(lambda m: m["kind"] in ("learned", "error") and m["ref"] is None, 120))
+            announced.append(announcements.wait(lambda m: m["kind"] in ("learned", "error") and m["ref"] is None, 120))
             assert announced[-1]["kind"] == "learned", announced[-1]
+        # one announcement per demonstration, unless two coalesced while the worker was busy
+        assert len(lines) // 2 <= len(announced) <= len(lines)
+        assert [m["data"]["demonstrations"] for m in announced] == sorted(m["data"]["demonstrations"] for m in announced)
         last = announced[-1]["data"]
         assert set(last) >= {"task", "instructor", "version", "seconds"}
         assert (last["task"], last["instructor"]) == ("hanoi", lines[-1]["instructor"])
@@ -63,6 +67,6 @@ def test_taught_over_zenoh_the_next_run_uses_what_was_learned(tmp_path):
         d.close()
     with Library(lib) as library:
         saved = library.diagram_versions("hanoi")
-    # the shared policy after every demonstration, and each instructor's own once
-    assert sum(1 for v in saved if v["instructor"] is None) == len(lines)
+    # a shared version per announcement, and each instructor's own policy
+    assert sum(1 for v in saved if v["instructor"] is None) == len(announced)
     assert {v["instructor"] for v in saved} - {None} == {line["instructor"] for line in lines}
