@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from executive.studies.hanoi_instructions import solving_script
+from studies.hanoi_instructions import solving_script
 
 pytestmark = pytest.mark.slow
 

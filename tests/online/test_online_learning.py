@@ -9,8 +9,8 @@ import pytest
 
 from executive.memory import Library
 from executive.session.demo import Instructor
-from executive.studies.hanoi import ALL_CODES, code_from_state, study_demonstrations
-from executive.studies.hanoi_instructions import initial_for, study_script_lines
+from studies.hanoi import ALL_CODES, code_from_state, study_demonstrations
+from studies.hanoi_instructions import initial_for, study_script_lines
 
 from daemon_helpers import DaemonProcess, control, instruct
 
