@@ -27,7 +27,8 @@ def test_demonstrate_json_and_library_listing(tmp_path, library):
         (3, 2, 1, 1, False)
     listing = json_lines(executive("library", "--json", library=library, check=True).stdout)
     demos = [r for r in listing if r["kind"] == "demonstration"]
-    assert [set(r) for r in demos] == [{"id", "kind", "task", "instructor", "steps", "complete"}] * 2
+    assert [set(r) for r in demos] == [{"id", "kind", "task", "instructor", "steps", "complete", "failed"}] * 2
+    assert [r["failed"] for r in demos] == [False, True]  # p08 finished without reaching the goal
     assert demos[0]["steps"] == 29 and demos[0]["complete"] is True  # 28 + the terminal done
     # p08: unicorn (refused, kept as a bad command), move to blue disk, then done; the undone pick is gone
     assert demos[1]["steps"] == 3
