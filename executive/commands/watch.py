@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import sys
 
-from executive.commands.clients import add_link_options, connect, gone_text, next_message, print_feedback
+from executive.commands.clients import add_client_options, connect, gone_text, next_message, print_feedback
 
 
 def register(sub) -> None:
@@ -20,7 +20,7 @@ def register(sub) -> None:
     p.add_argument("--no-state", action="store_true", help="feedback only")
     p.add_argument("--count", type=int, default=0, metavar="N",
                    help="exit after this many feedback messages (0: never)")
-    add_link_options(p)
+    add_client_options(p)  # --instructor too: one set of options works for every client
     p.set_defaults(func=run)
 
 

@@ -164,9 +164,10 @@ def test_cli_clients_teach_prompt_watch_interrupt(daemon):
     one = subprocess.run(base + ["teach", "hanoi", "move to red disk", *conn], capture_output=True, text=True, timeout=120)
     assert one.returncode == 0 and "success" in one.stdout
     bad = subprocess.run(base + ["teach", "hanoi", "pick up red disk", *conn], capture_output=True, text=True, timeout=120)
-    assert bad.returncode == 4 and "only the top disk moves" in bad.stderr
+    # a refused command moved nothing: an input error, exit 2 (issue 15 item 8; 4 is for a task that failed)
+    assert bad.returncode == 2 and "only the top disk moves" in bad.stderr
     nothing = subprocess.run(base + ["interrupt", "stop", *conn], capture_output=True, text=True, timeout=120)
-    assert nothing.returncode == 4 and "nothing is running" in nothing.stderr
+    assert nothing.returncode == 2 and "nothing is running" in nothing.stderr
     gone = subprocess.run(base + ["teach", "hanoi", "done", "--connect", "tcp/127.0.0.1:1", "--timeout", "1"],
                           capture_output=True, text=True, timeout=120)
     assert gone.returncode == 2 and "no daemon" in gone.stderr
