@@ -62,7 +62,7 @@ NOTHING = Allow()
 # -- statistics (bench/planning.py reads them) ---------------------------------------------------
 @dataclass
 class Stats:
-    """Per-leg planning records: (kind, seconds, path length, straight-line length, searched)."""
+    """Per-leg planning records: (kind, CPU seconds, path length, straight-line length, searched)."""
 
     legs: list[tuple[str, float, float, float, bool]] = field(default_factory=list)
     enabled: bool = False
@@ -84,34 +84,84 @@ def _gripper_links(world, arm: str) -> frozenset[int]:
 
 def contact(world, allow: Allow = NOTHING) -> str | None:
     """The first contact the robot or a held object makes that `allow` does not permit, as the
-    sentence a refusal or failure shows ("robot link r_elbow_flex_link touches spoon"), else None."""
+    sentence a refusal or failure shows ("robot link r_elbow_flex_link touches spoon"), else None.
+
+    A broad phase on axis-aligned boxes (PyBullet's `getAABB`, current after every kinematic reset)
+    picks the few (link, body) pairs that can touch; only those get an exact closest-point query.
+    """
     robot = world.robot
+    cid = world.client
     held_names = {h.obj for h in world.held.values()}
     grip_links = _gripper_links(world, allow.arm) if allow.arm is not None and allow.grip else frozenset()
-    for name, body in _bodies(world, allow.ignore, held_names):
-        for pt in p.getClosestPoints(robot.body, body, 0.0, physicsClientId=world.client):
-            if pt[8] >= 0.0:
-                continue
-            if name in allow.grip and pt[3] in grip_links:
-                continue
-            return f"robot link {robot.link_name[pt[3]]} touches {name}"
+    names, bodies = zip(*_bodies(world, allow.ignore, held_names)) if world.fixtures or world.objects else ((), ())
+    olo, ohi = _boxes(cid, [(b, -1) for b in bodies])
+    links = _robot_links(world)
+    rlo, rhi = _boxes(cid, [(robot.body, k) for k in links])
+    near = _overlaps(rlo, rhi, olo, ohi)
+    for j, (name, body) in enumerate(zip(names, bodies)):
+        for i in np.nonzero(near[:, j])[0]:
+            link = links[i]
+            for pt in p.getClosestPoints(robot.body, body, 0.0, linkIndexA=link, physicsClientId=cid):
+                if pt[8] >= 0.0:
+                    continue
+                if name in allow.grip and link in grip_links:
+                    continue
+                return f"robot link {robot.link_name[link]} touches {name}"
     held = sorted(world.held.items())
+    if not held:
+        return None
+    hbodies = [world.objects[h.obj].body for _, h in held]
+    hlo, hhi = _boxes(cid, [(b, -1) for b in hbodies])
+    near_obs = _overlaps(hlo, hhi, olo, ohi)
+    near_robot = _overlaps(hlo, hhi, rlo, rhi)
+    near_held = _overlaps(hlo, hhi, hlo, hhi)
     for i, (arm, h) in enumerate(held):
-        hb = world.objects[h.obj].body
-        mine = _gripper_links(world, arm)
-        for name, body in _bodies(world, allow.ignore, held_names):
-            if name in allow.rest and arm == (allow.arm or arm):
+        hb = hbodies[i]
+        for j in np.nonzero(near_obs[i])[0]:
+            if names[j] in allow.rest and arm == (allow.arm or arm):
                 continue
-            if any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, body, 0.0, physicsClientId=world.client)):
-                return f"held {h.obj} touches {name}"
-        for pt in p.getClosestPoints(hb, robot.body, 0.0, physicsClientId=world.client):
-            if pt[8] < 0.0 and pt[4] not in mine:
-                return f"held {h.obj} touches robot link {robot.link_name[pt[4]]}"
-        for _, other in held[i + 1:]:
-            ob = world.objects[other.obj].body
-            if any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, ob, 0.0, physicsClientId=world.client)):
-                return f"held {h.obj} touches held {other.obj}"
+            if any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, bodies[j], 0.0, physicsClientId=cid)):
+                return f"held {h.obj} touches {names[j]}"
+        mine = _gripper_links(world, arm)
+        for k in np.nonzero(near_robot[i])[0]:
+            link = links[k]
+            if link in mine:
+                continue
+            for pt in p.getClosestPoints(hb, robot.body, 0.0, linkIndexB=link, physicsClientId=cid):
+                if pt[8] < 0.0:
+                    return f"held {h.obj} touches robot link {robot.link_name[link]}"
+        for k in range(i + 1, len(held)):
+            if near_held[i, k] and any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, hbodies[k], 0.0,
+                                                                                physicsClientId=cid)):
+                return f"held {h.obj} touches held {held[k][1].obj}"
     return None
+
+
+_EPS = 1e-3  # m: boxes this close count as overlapping (the exact query decides)
+
+
+def _boxes(cid: int, items: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+    if not items:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    boxes = [p.getAABB(b, link, physicsClientId=cid) for b, link in items]
+    return np.array([lo for lo, _ in boxes]), np.array([hi for _, hi in boxes])
+
+
+def _overlaps(alo, ahi, blo, bhi) -> np.ndarray:
+    """(len a, len b) booleans: which boxes of a overlap which of b (within _EPS)."""
+    if len(alo) == 0 or len(blo) == 0:
+        return np.zeros((len(alo), len(blo)), bool)
+    return np.all((alo[:, None, :] <= bhi[None, :, :] + _EPS) & (ahi[:, None, :] >= blo[None, :, :] - _EPS), axis=2)
+
+
+def _robot_links(world) -> list[int]:
+    cached = getattr(world.robot, "_collision_links", None)
+    if cached is None:
+        n = p.getNumJoints(world.robot.body, physicsClientId=world.client)
+        cached = [k for k in range(-1, n)
+                  if p.getCollisionShapeData(world.robot.body, k, physicsClientId=world.client)]
+        world.robot._collision_links = cached
+    return cached
 
 
 def _bodies(world, ignore: frozenset[str], held: set[str]) -> Iterator[tuple[str, int]]:
@@ -189,11 +239,11 @@ def arm_path(world, arm: str, q_from, q_to, allow: Allow = NOTHING, *, what: str
     """Joint waypoints from `q_from` to `q_to` (both included) that touch nothing `allow` forbids.
 
     The straight line when it is free; else an RRT-Connect search, shortcut. Raises NoPath naming
-    the obstacle: at the goal ("the spoon is in the way of …"), or on every path found.
+    the obstacle: at the goal ("the spoon is in the way (the stove's knob): …"), or on every path found.
     The world is left as it was.
     """
     a, b = np.asarray(q_from, float), np.asarray(q_to, float)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with scope(world):
         start_hit = None
         _at(world, arm, a)
@@ -203,16 +253,16 @@ def arm_path(world, arm: str, q_from, q_to, allow: Allow = NOTHING, *, what: str
         _at(world, arm, b)
         goal_hit = contact(world, allow)
         if goal_hit:
-            raise NoPath(f"the {obstacle(goal_hit, arm)} is in the way of {what} ({goal_hit})")
+            raise NoPath(f"the {obstacle(goal_hit, arm)} is in the way ({what}): {goal_hit}")
         hit = _segment_hit(world, arm, a, b, allow)
         if hit is None:
-            STATS.add("arm", time.perf_counter() - t0, float(np.linalg.norm(b - a)), float(np.linalg.norm(b - a)), False)
+            STATS.add("arm", time.process_time() - t0, float(np.linalg.norm(b - a)), float(np.linalg.norm(b - a)), False)
             return [a, b]
         path = _search(world, arm, a, b, allow)
         if path is None:
-            raise NoPath(f"no free path for the {arm} arm to {what}: the {obstacle(hit, arm)} is in the way ({hit})")
+            raise NoPath(f"no free path for the {arm} arm ({what}): the {obstacle(hit, arm)} is in the way: {hit}")
         path = shortcut(world, arm, path, allow)
-    STATS.add("arm", time.perf_counter() - t0, _length(path), float(np.linalg.norm(b - a)), True)
+    STATS.add("arm", time.process_time() - t0, _length(path), float(np.linalg.norm(b - a)), True)
     return path
 
 
@@ -299,20 +349,20 @@ def densify(path: list[np.ndarray], max_step: float) -> list[np.ndarray]:
 # -- poses along a fixed path (Cartesian legs, base slices) ------------------------------------------------
 def check_arm_slices(world, arm: str, qs: list[np.ndarray], allow: Allow, what: str) -> None:
     """Raise NoPath if any of the given arm configurations touches what `allow` forbids."""
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with scope(world):
         for q in qs:
             _at(world, arm, q)
             hit = contact(world, allow)
             if hit:
-                raise NoPath(f"the {obstacle(hit, arm)} is in the way of {what} ({hit})")
-    STATS.add("cartesian", time.perf_counter() - t0, _length(qs), _length(qs), False)
+                raise NoPath(f"the {obstacle(hit, arm)} is in the way ({what}): {hit}")
+    STATS.add("cartesian", time.process_time() - t0, _length(qs), _length(qs), False)
 
 
 def check_base_slices(world, poses: list[tuple[float, float, float]], arms: dict[str, np.ndarray],
                       allow: Allow, what: str) -> None:
     """Raise NoPath if the robot, arms at `arms`, touches anything at any of the base poses."""
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with scope(world):
         for a, q in arms.items():
             world.robot.set_arm_q(a, q)
@@ -321,9 +371,9 @@ def check_base_slices(world, poses: list[tuple[float, float, float]], arms: dict
             world.follow_held()
             hit = contact(world, allow)
             if hit:
-                raise NoPath(f"no free path for the base {what}: the {obstacle(hit)} is in the way ({hit})")
+                raise NoPath(f"no free path for the base ({what}): the {obstacle(hit)} is in the way: {hit}")
     length = sum(math.dist(a[:2], b[:2]) for a, b in zip(poses, poses[1:]))
-    STATS.add("base", time.perf_counter() - t0, length, length, False)
+    STATS.add("base", time.process_time() - t0, length, length, False)
 
 
 def free_ik(world, arm: str, pos, quat, allow: Allow, *, q_seed, what: str) -> np.ndarray | None:
@@ -347,7 +397,7 @@ def free_ik(world, arm: str, pos, quat, allow: Allow, *, q_seed, what: str) -> n
             q2 = robot.solve_ik(arm, pos, quat, q_seed=s, elbow_weight=w)
             if q2 is not None and free(world, arm, q2, allow) is None:
                 return q2
-    raise NoPath(f"the {obstacle(hit, arm)} is in the way of {what} ({hit})")
+    raise NoPath(f"the {obstacle(hit, arm)} is in the way ({what}): {hit}")
 
 
 def free_path(world, arm: str, path: list[np.ndarray], allow: Allow = NOTHING) -> bool:
