@@ -82,7 +82,7 @@ def on_cutting_board(b: Bound) -> Verdict:
 
 
 def _food(b: Bound) -> list[str]:
-    return [i for i, q in state(b.world).contents[b.obj].items() if q > 0]
+    return [i for i, q in state(b.world).contents.get(b.obj, {}).items() if q > 0]
 
 
 @predicate
