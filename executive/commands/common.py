@@ -49,9 +49,16 @@ def parse_initial(text: str | None) -> dict[str, str] | None:
 
 
 def known_scenarios() -> list[str]:
-    """The scenario names `SCENARIO` accepts (besides a path to a scenario file)."""
-    from executive.scenario import scenario_names
-    return scenario_names()
+    """The scenario names `SCENARIO` accepts (besides a path to a scenario file).
+
+    The same folder as executive.scenario.SCENARIO_DIR (a test keeps them equal), listed without
+    importing that module and pydantic: `teach --help` must start quickly too."""
+    import os
+    from importlib import resources
+    from pathlib import Path
+    env = os.environ.get("EXECUTIVE_SCENARIOS")
+    folder = Path(env) if env else resources.files("executive") / "scenarios"
+    return sorted(x.name[:-len(".toml")] for x in folder.iterdir() if x.name.endswith(".toml"))
 
 
 def scenario_help(what: str = "the world") -> str:

@@ -67,6 +67,11 @@ def test_options_are_explained(command, option, words):
     assert m and words in m.group(1), (command, option, text[:600])
 
 
+def test_the_cheap_scenario_list_is_the_scenario_modules():
+    from executive.commands.common import known_scenarios
+    assert known_scenarios() == scenario_names() and "hanoi" in known_scenarios()
+
+
 def test_library_help_points_to_files_that_exist():
     from pathlib import Path
     root = Path(__file__).resolve().parents[2]
