@@ -112,6 +112,7 @@ def _prompt(client, args, lex) -> int:
             print(f"\n[the daemon for robot '{args.robot}' is back]", file=sys.stderr, flush=True)
         else:
             print(f"\n[{gone_text(client)}; commands cannot be sent until it is back]", file=sys.stderr, flush=True)
+        print("teach> ", end="", flush=True)  # the prompt the message interrupted
     client.on_presence(presence)
     states = client.states()
     last_state: dict | None = None
@@ -128,6 +129,7 @@ def _prompt(client, args, lex) -> int:
             continue
         if line == ":quit":
             return 0
+        note = None
         if not client.daemon_alive:
             print(f"not sent: {gone_text(client)}; start it again (`executive run …`) and this prompt"
                   " reconnects by itself", file=sys.stderr)
@@ -152,16 +154,18 @@ def _prompt(client, args, lex) -> int:
                         payload["initial"] = current_initial(last_state, lex)
                 verdict = send(client, "demonstration", payload, args.timeout)
                 if verdict["ok"] and action == "start":
-                    print(f"the world was reset to {payload['task']}'s start state for this demonstration"
-                          " (:here starts one from the world as it is instead)")
+                    note = (f"the world was reset to {payload['task']}'s start state for this demonstration"
+                            " (:here starts one from the world as it is instead)")
                 elif verdict["ok"] and action == "here":
-                    print("the demonstration starts from the world as it was: "
-                          + ", ".join(f"{k} on {v}" for k, v in payload["initial"].items()))
+                    note = ("the demonstration starts from the world as it was: "
+                            + ", ".join(f"{k} on {v}" for k, v in payload["initial"].items()))
             else:
                 verdict = send(client, "instruction", {"text": line, "instructor": args.instructor}, args.timeout)
             if not verdict["ok"]:
                 print(f"refused: {verdict['error']}")
                 continue
             wait_result(client, verdict["id"], 120.0)
+            if note:
+                print(note)
         except InputError as exc:
             print(exc, file=sys.stderr)
