@@ -33,15 +33,30 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+class _Terse(logging.Formatter):
+    """'14:57:04 p01 instruction …'; problems say what they are ('14:57:09 warning: library write failed …')."""
+
+    def format(self, record: logging.LogRecord) -> str:
+        prefix = "" if record.levelno < logging.WARNING else f"{record.levelname.lower()}: "
+        return f"{self.formatTime(record, '%H:%M:%S')} {prefix}{record.getMessage()}" + (
+            "\n" + self.formatException(record.exc_info) if record.exc_info else "")
+
+
 def _logging(args) -> None:
-    """By default one line per command received (who, what, verdict) and real problems; `-v` adds the
-    developer diagnostics (e.g. a handler that was slow in Zenoh's callback thread)."""
+    """By default one line per command received (who, what, verdict) and real problems (a library write
+    that fails, a command that could not be carried out); `-v` adds the developer diagnostics (e.g. a
+    handler that was slow in Zenoh's callback thread) with logger names. `--quiet`: errors only."""
     if args.verbose:
         logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                             format="%(asctime)s %(name)s %(levelname)s %(message)s")
         logging.getLogger("executive").setLevel(logging.DEBUG)
         return
-    logging.basicConfig(level=logging.ERROR, stream=sys.stderr, format="%(asctime)s %(message)s", datefmt="%H:%M:%S")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(_Terse())
+    root = logging.getLogger()
+    root.addHandler(handler)
+    root.setLevel(logging.ERROR if args.quiet else logging.WARNING)
+    logging.getLogger("executive.link").setLevel(logging.ERROR)  # timing diagnostics: behind -v
     if not args.quiet:
         logging.getLogger("executive.daemon.commands").setLevel(logging.INFO)
 
