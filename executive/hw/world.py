@@ -302,7 +302,8 @@ class World:
         0.12 m inside the near edge of a deep one (a table, a counter, a refrigerator).
         """
         if name == HOME:
-            return tuple(self.scenario.robot.home)  # type: ignore[return-value]
+            hx, hy, hyaw = self.scenario.robot.home
+            return (hx, hy, hyaw)
         standoff = self.scenario.robot.standoff
         if name in self.objects:
             arm = self.holder_of(name)
@@ -461,7 +462,11 @@ class World:
 
     def poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
         """Every movable object's pose (for tests and physical-truth checks)."""
-        return {n: tuple(map(tuple, self.object_pose(n))) for n in self.objects}  # type: ignore[misc]
+        out: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
+        for n in self.objects:
+            pos, orn = self.object_pose(n)
+            out[n] = (tuple(float(v) for v in pos), tuple(float(v) for v in orn))
+        return out
 
     # -- goal ---------------------------------------------------------------------------------------
     def goal_unmet(self) -> list[str]:

@@ -55,6 +55,13 @@ SHAPES: dict[str, tuple[Slot, ...]] = {
 }
 
 
+def shape_of(verb: str) -> tuple[Slot, ...]:
+    """A verb's sentence shape; a verb a domain added reads `VERB OBJECT` or `VERB` (its skill's roles)."""
+    if verb in SHAPES:
+        return SHAPES[verb]
+    return (Slot("object", "names"),) if "object" in spec_for(verb).roles else ()
+
+
 class ChoiceError(ValueError):
     """A partial instruction the page cannot have built; the message says what would be valid."""
 
@@ -67,7 +74,7 @@ def vocabulary(scenario: Scenario, *, tasks: list[str], subtasks: list[str]) -> 
         "verbs": verbs, "objects": list(scenario.object_names), "fixtures": list(scenario.fixture_names),
         "grippers": list(GRIPPERS), "relations": list(PUT_RELATIONS), "amounts": list(AMOUNTS),
         "durations": list(DURATIONS),
-        "shapes": {v: [{"role": s.role, "before": s.before, "optional": s.optional} for s in SHAPES[v]]
+        "shapes": {v: [{"role": s.role, "before": s.before, "optional": s.optional} for s in shape_of(v)]
                    for v in verbs},
         "tasks": tasks, "subtasks": subtasks,
     }
@@ -115,7 +122,7 @@ def choices(world: World, scenario: Scenario, verb: str | None, words: list[str]
                 "complete": False, "optional": False}
     if verb not in verbs:
         raise ChoiceError(f"unknown verb {verb!r} for {scenario.name}; valid verbs: {', '.join(verbs)}")
-    shape = SHAPES[verb]
+    shape = shape_of(verb)
     if len(words) > len(shape):
         raise ChoiceError(f"'{verb}' takes at most {len(shape)} words after it, got {len(words)}: {words}")
     world.advance()  # a domain's process state (cooking) up to now
