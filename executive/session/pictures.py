@@ -1,6 +1,7 @@
 """Pictures of a world for people: the head camera's view and a view from above, as PNG files.
 
-The head camera shows what the robot saw (its head where the last motion left it); the top view
+The head camera shows the view the teaching page shows (from the robot's head, aimed at the workspace
+in front of it, hw/camera.py); the top view
 shows the whole workspace (every fixture and the robot), which is what a person needs to see at a
 glance where things went. Both read the world and never change it, so a replay that renders every
 step restores exactly the same world as one that does not.
@@ -44,7 +45,14 @@ def _render(world, width: int, height: int, view, proj) -> np.ndarray:
 
 
 def camera_view(world, width: int = 320, height: int = 240) -> np.ndarray:
-    """What the head camera sees now (the robot's own head pose)."""
+    """The head camera as the teaching page shows it (hw/camera.py: from the head, aimed at the
+    workspace in front of the robot, framed so every place fits); it only reads the world."""
+    from executive.hw.camera import HeadCamera
+    return HeadCamera(width, height).render(world)
+
+
+def raw_head_view(world, width: int = 320, height: int = 240) -> np.ndarray:
+    """What the head camera itself sees now (the robot's own head pose, 60° field of view)."""
     view, proj = world.robot.camera_matrices(width, height)
     return _render(world, width, height, view, proj)
 

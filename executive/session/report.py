@@ -317,7 +317,8 @@ def plot_hierarchy(data: dict):
             x += 1
         pos[sig] = (sum(xs) / len(xs) if xs else x, -1)
         x += 0.6
-    pos[task] = (x / 2, 0)
+    subs = [pos[s][0] for s in data["subtasks"]]
+    pos[task] = (sum(subs) / len(subs) if subs else 0.0, 0)
     fig, ax = plt.subplots(figsize=(max(7, 0.9 * x), 4.5))
     nx.draw_networkx_edges(g, pos, ax=ax, arrows=False, edge_color="#777")
     labels = {n: "\n".join(textwrap.wrap(g.edges[next(iter(g.in_edges(n)))].get("label", n) if ":" in n else n, 12))
