@@ -26,7 +26,8 @@ from executive.link import LinkServer, Verdict
 from executive.memory import Library, LibraryError, LibraryUnavailable
 from executive.scenario import Scenario, ScenarioError
 from executive.session.execution import ExecutionSession
-from executive.session.learning import NothingToLearn, load_policy, saver, subtask_library
+from executive.session.learning import NothingToLearn, load_policy, saver
+from executive.session.offers import offers_for
 from executive.session.online import OnlineLearner
 from executive.session.teaching import TeachingSession
 
@@ -276,7 +277,7 @@ class Daemon:
             task = req.task or self.scenario.name
             teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
                                     scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
-            teach.matcher, teach.library_policy = subtask_library(self.library)
+            teach.matcher, teach.library_policy = offers_for(self.library)
             rid = teach.start()  # the demonstration exists only once its record does (nothing half-applied)
             self.teach = teach
             self.feedback("ack", rid, f"ack: start a demonstration of {task}", {"record": rid, "task": task})
@@ -467,7 +468,7 @@ class Daemon:
             except (ValueError, KeyError) as exc:
                 return {"ok": False, "error": str(exc).strip("'\"")}
             if self.teach is not None:  # the demonstration in progress offers the new name from now on
-                self.teach.matcher, self.teach.library_policy = subtask_library(self.library)
+                self.teach.matcher, self.teach.library_policy = offers_for(self.library)
             self.feedback("success", None, f"renamed {old} to {new}", {"renamed": {"old": old, "new": new},
                                                                       "tasks": touched})
             return {"ok": True, "renamed": {"old": old, "new": new}, "tasks": touched}
@@ -582,8 +583,9 @@ class Daemon:
                 if session is self.teach and result.status == "success" and result.step is not None:
                     offers = session.suggestions()
                     if offers:
+                        ranking = session.matcher.ranking() if hasattr(session.matcher, "ranking") else []
                         self.feedback("suggestions", None, "known subtasks match: " +
-                                      ", ".join(o["call"] for o in offers), {"suggestions": offers})
+                                      ", ".join(o["call"] for o in offers), {"suggestions": offers, "tasks": ranking})
                 self.publish_state()
             elif now - self._last_progress >= PROGRESS_PERIOD:
                 self.feedback("progress", self.current_ref, session.progress() or "running",

@@ -69,6 +69,7 @@ class _Selected:
     stack: list[Frame]
     call: str
     seen: set = field(default_factory=set)  # (state, stack, choice) already taken: a revisit is a loop
+    start: dict = field(default_factory=dict)  # the State it was selected in (task-level evidence)
 
 
 class TeachingSession:
@@ -233,11 +234,13 @@ class TeachingSession:
         try:
             if policy is None:
                 raise KeyError("no subtasks are known yet (learn a task first)")
+            if "?" in call:  # an offer with unbound parameters: the instructor chooses them
+                raise KeyError(_unbound_message(call, policy))
             stack = [policy.root(), policy.frame_for_call(call)]
         except KeyError as exc:
             return self._refuse(call, str(exc).strip("'\""), perceive(self.world), time.time())
         self.measures.valid += 1
-        self._selected = _Selected(policy, stack, stack[-1].call or call)
+        self._selected = _Selected(policy, stack, stack[-1].call or call, start=perceive(self.world).to_dict())
         first = self._next_selected()
         return first
 
@@ -257,6 +260,8 @@ class TeachingSession:
             self._selected = None
             if self.matcher is not None:
                 self.matcher.reset()
+                if hasattr(self.matcher, "observe_call"):  # one task-level step: evidence for the task ranking
+                    self.matcher.observe_call(sel.start, sel.call)
             return CommandResult(sel.call, "success")
         key = (tuple(sorted(state.to_dict().items())), tuple(sel.stack), choice.text)
         if key in sel.seen:  # the subtask decides from the State alone: it would repeat this forever
@@ -361,3 +366,16 @@ class TeachingSession:
         if self.library is not None and self.record_id is not None:
             self.library.add_event(self.record_id, "abort", {})
         self.finished = True
+
+
+def _unbound_message(call: str, policy) -> str:
+    """Why a call with `?` cannot run yet, naming the parameters still to choose."""
+    name = call.split("(", 1)[0].strip()
+    args = [a.strip() for a in call[call.index("(") + 1:call.rindex(")")].split(",")] if "(" in call and ")" in call \
+        else []
+    sub = getattr(policy, "subtasks", {}).get(name)
+    params = list(sub.params) if sub is not None else [f"#{i + 1}" for i in range(len(args))]
+    missing = [p for p, a in zip(params, args) if a == "?"]
+    example = f"{name}({', '.join(a if a != '?' else f'<{p}>' for p, a in zip(params, args))})"
+    return (f"{call}: choose {' and '.join(missing) or 'every parameter'} first (replace each ? with an object,"
+            f" e.g. {example})")

@@ -92,7 +92,8 @@ def test_suggestion_during_table_setting_completes_the_subtask(copy_of, browser)
         assert "SUCCESS" in send_and_wait(page, "pick up", "plate 1")
         assert "SUCCESS" in send_and_wait(page, "move to", "placemat 1")
         offers = page.get_by_role("group", name="Suggestions")
-        offers.get_by_role("button").first.wait_for(timeout=30_000)
+        # offers start at the first instruction (`fetch_put(plate 1, ?)`); wait for the fully bound one
+        offers.get_by_role("button", name="(plate 1, placemat 1)").first.wait_for(timeout=30_000)
         calls = offers.get_by_role("button").all_inner_texts()
         call = next(c for c in calls if c.endswith("(plate 1, placemat 1)"))
         page.screenshot(path=str(ARTEFACTS / "suggestion-desktop.png"), full_page=True)
@@ -111,7 +112,9 @@ def test_suggestion_during_table_setting_completes_the_subtask(copy_of, browser)
     record = [r for r in Library(copy_of).demonstrations("table_setting") if r.instructor == "t01"][0]
     assert [s.instruction for s in record.steps if s.parent] == ["put plate 1 on placemat 1"]
     from executive.session.learning import demonstrations
-    demo = [d for d in demonstrations(Library(copy_of), "table_setting") if d["instructor"] == "t01"][0]
+    # one plate set, then Finished: the goal is not reached, so it is learned from only when asked
+    demo = [d for d in demonstrations(Library(copy_of), "table_setting", include_failed=True)
+            if d["instructor"] == "t01"][0]
     assert [t for _, t in demo["steps"]] == ["move to plate 1", "pick up plate 1", "move to placemat 1", call, "done"]
 
 

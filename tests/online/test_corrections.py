@@ -6,40 +6,17 @@ next run no longer follows it; a loop ends in `help` with reason `loop` at the f
 """
 
 import json
-import shutil
-import subprocess
-import sys
 
 import pytest
 
 from executive.memory import Library
 from studies.hanoi import ALL_CODES, code_from_state, study_demonstrations
-from studies.hanoi_instructions import initial_for, study_script_lines
+from studies.hanoi_instructions import initial_for
 
+from conftest import executive
 from daemon_helpers import DaemonProcess, control
 
 pytestmark = [pytest.mark.daemon, pytest.mark.slow]
-
-
-def executive(lib, *args):
-    return subprocess.run([sys.executable, "-m", "executive", "--library", str(lib), *args],
-                          capture_output=True, text=True, timeout=600)
-
-
-@pytest.fixture(scope="module")
-def taught(tmp_path_factory):
-    lib = tmp_path_factory.mktemp("taught") / "lib"
-    script = lib.parent / "study.jsonl"
-    script.write_text("\n".join(study_script_lines()) + "\n")
-    assert executive(lib, "demonstrate", "hanoi", "--script", str(script)).returncode == 0
-    assert executive(lib, "learn", "hanoi").returncode == 0
-    return lib
-
-
-@pytest.fixture
-def lib(taught, tmp_path):
-    shutil.copytree(taught, tmp_path / "lib")
-    return tmp_path / "lib"
 
 
 def unseen_code():

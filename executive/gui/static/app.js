@@ -313,11 +313,12 @@ function showSuggestions(list) {
   const box = $("suggestions");
   box.textContent = "";
   for (const s of list) {
-    const b = button(s.call, async () => {
+    const open = (s.unbound || []).length > 0;  // `fetch_put(plate 1, ?)`: the instructor fills in each ?
+    const b = button(s.call, open ? () => { $("instruction").value = s.call; $("instruction").focus(); } : async () => {
       const v = await command("demonstration", { action: "select", name: s.call, instructor: instructor() }, s.call);
       if (v.ok) hideSuggestions();
     });
-    b.title = `likelihood ${Number(s.likelihood).toFixed(2)}`;
+    b.title = open ? `choose ${s.unbound.join(", ")}, then Send` : `likelihood ${Number(s.likelihood).toFixed(2)}`;
     box.append(b);
   }
   $("suggest-box").hidden = !list.length;
