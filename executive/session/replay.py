@@ -159,9 +159,10 @@ def _events_at(record: Record) -> dict[int, list[dict]]:
     return out
 
 
-def apply_step(world: World, step: Step, number: int, rid: str) -> None:
-    """Re-run one recorded step in `world`; its result must be the recorded one."""
-    if step.result not in EXECUTED or step.instruction == "done":
+def apply_step(world: World, step: Step, number: int, rid: str, *, withdrawn: bool = False) -> None:
+    """Re-run one recorded step in `world`; its result must be the recorded one (a step withdrawn by
+    undo or replaced by a correction is stored as `undone`: it ran, its result is not kept)."""
+    if (step.result not in EXECUTED and not withdrawn) or step.instruction == "done":
         return
     try:
         instruction = parse(step.instruction, world.scenario.lexicon())
@@ -169,7 +170,7 @@ def apply_step(world: World, step: Step, number: int, rid: str) -> None:
         raise ReplayError(f"{rid} step {number} ('{step.instruction}') no longer parses: {exc}") from exc
     run = SkillRun(world, instruction)
     status = run.run()
-    if status != step.result:
+    if not withdrawn and status != step.result:
         raise ReplayError(f"{rid} step {number} ('{step.instruction}') was {step.result} when recorded but is {status}"
                           f" on replay ({run.reason}); the scenario or the skills changed since")
 
@@ -201,14 +202,53 @@ def open_world(library: Library, record: Record, *, gui: bool = False, _depth: i
     return world
 
 
+def walk(library: Library, record: Record, world: World, last: int | None = None) -> Iterator[int]:
+    """Take `world` (at the record's start) through the record as it happened, yielding each frame
+    number with the world restored to it (1 … n+1), up to `last`.
+
+    Steps withdrawn while the record was made (undo in a demonstration, a step replaced by a
+    correction) ran and were then taken back by restoring the snapshot from before them; doing the
+    same here puts the simulation through the very operations it went through, so the poses match the
+    record exactly and not only to the physics' tolerance. A step's `index` is the number of steps the
+    record held when it began, which says how many withdrawn steps had been taken back by then.
+    """
+    dropped = library.dropped_steps(record.id) if record.undo else []
+    stored = [(s, False) for s in record.steps]
+    timeline = sorted(stored + [(s, True) for s in dropped], key=lambda x: x[0].started_at) if dropped else stored
+    current: list[tuple[Step, bool, object]] = []  # the record's step list as it was then, with snapshots
+    number = 1
+
+    def take_back(down_to: int) -> None:
+        while len(current) > down_to:
+            j = max((k for k, (_s, w, _snap) in enumerate(current) if w), default=None)
+            if j is None:
+                return
+            world.restore(current[j][2])
+            del current[j]
+
+    for step, withdrawn in timeline:
+        take_back(step.index)
+        if not withdrawn:
+            yield number
+            if last is not None and number >= last:
+                return
+        snap = world.snapshot() if dropped and step.result != "refused" else None
+        apply_step(world, step, number, record.id, withdrawn=withdrawn)
+        current.append((step, withdrawn, snap))
+        if not withdrawn:
+            number += 1
+    take_back(0)
+    yield number
+
+
 def restore(library: Library, rid: str, number: int, *, gui: bool = False, _depth: int = 0) -> World:
     """The world before step `number` of record `rid` (the caller closes it)."""
     record = load_record(library, rid)
     check_frame(record, number)
     world = open_world(library, record, gui=gui, _depth=_depth)
     try:
-        for i, step in enumerate(record.steps[:number - 1], start=1):
-            apply_step(world, step, i, rid)
+        for _ in walk(library, record, world, number):
+            pass
     except BaseException:
         world.close()
         raise
@@ -226,10 +266,7 @@ def frames(library: Library, record: Record, world: World, *, only: int | None =
     restored to it (render it before asking for the next). `only` yields just that frame."""
     poses = _poses_by_step(record)
     events = _events_at(record)
-    last = frame_count(record) if only is None else only
-    for number in range(1, last + 1):
-        if number > 1:
-            apply_step(world, record.steps[number - 2], number - 1, record.id)
+    for number in walk(library, record, world, only):
         if only is not None and number != only:
             continue
         step = record.steps[number - 1] if number <= len(record.steps) else None
