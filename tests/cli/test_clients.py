@@ -98,11 +98,15 @@ def test_no_answer_leaves_the_robot_waiting_exit_3_then_correct_follows_the_run(
     assert none.returncode == 2 and "no autonomous run in progress" in none.stderr
 
 
-def test_correct_that_fails_when_it_runs_exits_4(daemon):
-    assert cli(daemon, "execute", "--task", "hanoi", "--initial", json.dumps(LLM), "--no-prompt").returncode == 3
-    failed = cli(daemon, "correct", "put the blue disk on the left peg")  # nothing is held: the step is refused
+def test_correct_that_the_world_refuses_exits_2_and_a_run_that_then_fails_exits_4(daemon):
+    assert cli(daemon, "execute", "--task", "hanoi", "--initial", json.dumps(LLM), "--max-steps", "1",
+               "--no-prompt").returncode == 3
+    refused = cli(daemon, "correct", "put the blue disk on the left peg")  # nothing is held: nothing moves
+    assert refused.returncode == 2, refused.stdout + refused.stderr
+    assert "not holding blue disk" in refused.stderr
+    failed = cli(daemon, "correct", ANSWER)  # accepted, then the run ends at its one-step limit
     assert failed.returncode == 4, failed.stdout + failed.stderr
-    assert "outcome: failed (precondition)" in failed.stdout
+    assert "outcome: failed (max_steps); goal not reached" in failed.stdout
 
 
 def test_correct_no_wait_returns_once_accepted(daemon):
