@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from executive.domains.kitchen.state import active, amount, cooked_seconds, show, state, unit_of
+from executive.domains.kitchen.state import active, amount, cooked_seconds, heat, show, state, unit_of
 from executive.hw.world import World
 
 
@@ -27,7 +27,7 @@ def food_state(world: World, ingredient: str) -> str:
 
 def features(world: World) -> dict[str, str | bool | int]:
     """`sauce pan olive oil` → `2 tbsp`, `mushrooms state` → `chopped`, `stove` → `on`, `stove holds`,
-    `stirred since last addition` (the pan)."""
+    `stirred since last addition` and `sauce pan heat` (cold / warming / hot: the pan)."""
     if not active(world):
         return {}
     k = state(world)
@@ -45,6 +45,7 @@ def features(world: World) -> dict[str, str | bool | int]:
         out[f"{fixture} holds"] = ", ".join(sorted(held)) or "nothing"
     if k.pan is not None:
         out["stirred since last addition"] = bool(k.stirred[k.pan])
+        out[f"{k.pan} heat"] = heat(world, k.pan)
     return out
 
 

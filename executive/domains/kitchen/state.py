@@ -91,6 +91,7 @@ class KitchenState:
     cooked: dict[str, float] = field(default_factory=dict)  # ingredient → seconds in a hot container
     heated: list[str] = field(default_factory=list)  # containers that have been hot at some time (pans)
     log: list[Event] = field(default_factory=list)
+    hot_since: dict[str, float] = field(default_factory=dict)  # container → sim time it went on a lit stove
 
 
 def active(world: World) -> bool:
@@ -178,8 +179,28 @@ def advance(world: World) -> None:
         if now != k.hot[container]:
             k.hot[container] = now
             k.log.append(Heat(_t(world), container, now))
+            if now:
+                k.hot_since[container] = world.sim_time
+            else:
+                k.hot_since.pop(container, None)
         if now and container not in k.heated:
             k.heated.append(container)
+
+
+#: seconds on a lit stove after which a pan counts as hot (oil shimmers after about a minute):
+#: what "warm the oil" waits for, so perception can tell the wait's before from its after
+WARM_AFTER = 60.0
+
+
+def heat(world: World, container: str) -> str:
+    """How warm a pan is, as the recipe needs it (a Markov feature, DESIGN.md): `cold` off the
+    heat (cooling is not modelled), `warming` on a lit stove for less than WARM_AFTER seconds,
+    `hot` after that. Without it, warming the oil (`wait 1 min`) changes nothing perception
+    shows, and the states before and after the wait, which need different next steps, look equal."""
+    since = state(world).hot_since.get(container)
+    if since is None or not is_hot(world, container):
+        return "cold"
+    return "hot" if world.sim_time - since >= WARM_AFTER else "warming"
 
 
 def _t(world: World) -> float:
