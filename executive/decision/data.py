@@ -87,7 +87,11 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     dictionary pass, then the numbers are mapped to the canonical order with one array lookup,
     so encoding costs one dictionary operation per cell.
     """
-    parsed = [split_row(r) for r in rows]
+    rows = list(rows)
+    if rows and all(len(r) == 2 and r[1].__class__ is str and r[1] for r in rows):
+        parsed = [(st, o, 1.0) for st, o in rows]  # the common (state, option) form, checked in one pass
+    else:
+        parsed = [split_row(r) for r in rows]
     if not parsed:
         raise ValueError("cannot learn from no rows: give at least one (state, option)")
     states = [st for st, _, _ in parsed]
@@ -102,8 +106,12 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
         raise ValueError("features must be distinct")
     X = np.full((len(parsed), len(features) + 1), -1, dtype=np.int64)
     domains = []
+    try:  # every state has every feature (the usual case): all columns in one C-level pass
+        columns = list(zip(*map(operator.itemgetter(*features), states))) if len(features) > 1 else None
+    except KeyError:
+        columns = None
     for i, f in enumerate(features):
-        col = list(map(operator.methodcaller("get", f), states))
+        col = list(columns[i]) if columns is not None else list(map(operator.methodcaller("get", f), states))
         kinds = set(map(type, col))
         if bool in kinds and int in kinds:
             # True == 1 as dictionary keys: number (type, value) pairs instead

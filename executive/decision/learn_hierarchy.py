@@ -46,7 +46,8 @@ from .diagram import InfluenceDiagram
 from .hierarchy import WHOLE, HierarchicalPolicy, whole_value
 from .identification import find_in_tokens
 from .data import encode
-from .scores import refine_groups
+from .scores import FamilyScorer, refine_groups
+from .structure import Reproduction, decision_parents
 from .learn import learn
 from .naming import generate_name
 from .policy import Policy
@@ -382,11 +383,30 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     if _unreproduced(diagrams[task], rows) > 0:
         # a long sequential task (risotto): no few features tell every demonstrated situation
         # apart, so the task also sees the whole state as one feature (see whole_value)
-        whole = tuple(f for f in feats if len({repr(s.get(f)) for s, _o, _w in rows}) > 1)
+        whole = _situation(rows, feats)
         diagrams[task] = fit(task, per_top, hidden_top, top_parents, extra=lambda s: {WHOLE: whole_value(s, whole)})
     used = _reachable(task, diagrams, subtasks)
     return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
                               {n: s for n, s in subtasks.items() if n in used}, hidden_top, instructor, whole)
+
+
+def _situation(rows: Sequence[tuple[dict, str, float]], feats: Sequence[str]) -> tuple[str, ...]:
+    """The features the task's `whole state` feature combines: the fewest that tell every
+    demonstrated situation apart, chosen greedily (each round the feature that breaks the least
+    demonstrated weight, ties by BIC) until the demonstrations are reproduced or no feature
+    helps (then every varying feature, if together they reproduce more). Features that only vary alongside others (where the robot stands, which hand holds
+    what) are left out, so a new demonstration that differs only in them is still a known
+    situation; with every varying feature, it would be unknown."""
+    enc = encode(rows, feats)
+    nf = len(enc.features)
+    repro = Reproduction(enc.X, enc.w, enc.sizes)
+    scorer = FamilyScorer(enc.X, enc.w, enc.sizes)
+    chosen = decision_parents(scorer, range(nf), nf, max_parents=nf, reproduce=True, repro=repro, greedy=True)
+    varying = tuple(i for i in range(nf) if int(enc.sizes[i]) > 1)
+    if repro.inconsistency(chosen) > repro.inconsistency(varying) + 1e-9:
+        # greedy stopped where no single feature helps but two together would: take them all
+        chosen = varying
+    return tuple(enc.features[i] for i in chosen)
 
 
 def _unreproduced(d: InfluenceDiagram, rows: Sequence[tuple[dict, str, float]]) -> float:

@@ -187,7 +187,7 @@ def _best_mask(counts: np.ndarray) -> np.ndarray:
 
 def decision_parents(scorer: FamilyScorer, features: Sequence[int], decision: int, *,
                      max_parents: int, reproduce: bool,
-                     repro: Reproduction | None = None) -> tuple[int, ...]:
+                     repro: Reproduction | None = None, greedy: bool = False) -> tuple[int, ...]:
     """Best-scoring parent set for the decision, subject to reproducing the demonstrations.
 
     Exhaustive over subsets of up to `max_parents` features when that is at most
@@ -204,7 +204,7 @@ def decision_parents(scorer: FamilyScorer, features: Sequence[int], decision: in
         return (round(bad, 9), -scorer(decision, ps))
 
     n_sets = sum(comb(len(features), i) for i in range(k + 1))
-    if n_sets <= EXHAUSTIVE_LIMIT:
+    if n_sets <= EXHAUSTIVE_LIMIT and not greedy:
         # every family of the enumeration, scored in batches (one per prefix), before it runs
         for size in range(k):
             for ps in combinations(features, size):
