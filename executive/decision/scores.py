@@ -53,16 +53,6 @@ def bdeu(counts: np.ndarray, ess: float, q: float | None = None) -> float:
                  + (gammaln(a_jk + counts) - gammaln(a_jk)).sum())
 
 
-def local_score(kind: str, counts: np.ndarray, n: float, prior: float, q: float | None = None) -> float:
-    if kind == "bic":
-        return bic(counts, n, q)
-    if kind == "bdeu":
-        if prior <= 0:
-            raise ValueError("BDeu needs a positive equivalent sample size (prior)")
-        return bdeu(counts, prior, q)
-    raise ValueError(f"unknown score {kind!r}: use 'bic' or 'bdeu'")
-
-
 def distinct_rows(X: np.ndarray, w: np.ndarray, sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Equal rows merged, their weights summed: every count is a weighted sum over rows, so
     scores are unchanged, and demonstrations repeat states a lot (2,000 sampled rows of ten

@@ -26,11 +26,6 @@ from .scores import FamilyScorer, refine_groups
 EXHAUSTIVE_LIMIT = 20000
 
 
-def _better(d: float, best: float) -> bool:
-    """Strictly better beyond float noise, so mathematically equal moves keep enumeration order."""
-    return d > best + TIE * max(1.0, abs(best))
-
-
 def _closure(A: np.ndarray) -> np.ndarray:
     """R[a, b]: a reaches b along arcs (Warshall on a boolean matrix)."""
     R = A.copy()

@@ -50,3 +50,13 @@ def test_dot_lists_nodes_and_arcs():
     assert '"Feature" -> "action";' in dot and '"action" -> "value";' in dot
     assert '"Gripper State" -> "action"' not in dot
     assert random_diagram(2).to_dot().count("->") > 0
+
+
+def test_the_bayes_network_view_merges_decision_and_value_into_one_sink():
+    """Figure 3.3: learning sees the decision+value pair as one chance node with the utilities."""
+    d = learn(fetch_rows(2))
+    bn = d.to_bn()
+    assert "value" not in bn and bn.nodes["action"]["kind"] == "merged"
+    assert bn.out_degree("action") == 0
+    assert set(bn.predecessors("action")) == set(d.decision_parents)
+    assert (bn.nodes["action"]["cpt"] == d.cpt("action")).all()
