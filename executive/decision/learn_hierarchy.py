@@ -185,8 +185,9 @@ class _Segmentation:
     found: list[_Found]
     top: list[list[tuple[dict, str]]]  # per demonstration: (state, option) incl. the final done
     owned_top: frozenset[str]
-    #: feature graphs learned with the demonstrations' own weights, by (diagram, features)
-    graphs: dict[tuple[str, tuple[str, ...]], dict[str, tuple[str, ...]]] = field(default_factory=dict)
+    #: feature graphs learned with the demonstrations' own weights, by (diagram, features), and the
+    #: task's situation features, by ("situation", hidden, features)
+    graphs: dict[tuple, dict[str, tuple[str, ...]]] = field(default_factory=dict)
 
 
 _SEGMENTS: OrderedDict[tuple, _Segmentation] = OrderedDict()
@@ -383,7 +384,15 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     if _unreproduced(diagrams[task], rows) > 0:
         # a long sequential task (risotto): no few features tell every demonstrated situation
         # apart, so the task also sees the whole state as one feature (see whole_value)
-        whole = _situation(rows, feats)
+        # which features tell the situations apart is the demonstrations', not an instructor's:
+        # chosen once with their own weights and shared by every instructor's policy
+        key = ("situation", tuple(hidden_top), tuple(feats))
+        if key not in seg.graphs:
+            own_rows = [(s, o, own[di]) for di, one in per_top for s, o in one]
+            own_rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w)
+                        for s, o, w in own_rows]
+            seg.graphs[key] = {"": _situation(own_rows, feats)}
+        whole = seg.graphs[key][""]
         diagrams[task] = fit(task, per_top, hidden_top, top_parents, extra=lambda s: {WHOLE: whole_value(s, whole)})
     used = _reachable(task, diagrams, subtasks)
     return HierarchicalPolicy(task, {n: d for n, d in diagrams.items() if n in used},
