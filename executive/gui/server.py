@@ -24,6 +24,7 @@ import asyncio
 import json
 import logging
 import struct
+import sys
 from collections import deque
 from importlib import resources
 from pathlib import Path
@@ -90,6 +91,9 @@ class Bridge:
 
     # -- life -----------------------------------------------------------------------------------------
     async def start(self) -> None:
+        # Zenoh's callback threads need the GIL to hand a publication to the event loop; with Python's
+        # default 5 ms switch interval each hop can wait that long (the daemon does the same, measured)
+        sys.setswitchinterval(0.0002)
         self.loop = asyncio.get_running_loop()
         self.client = await asyncio.to_thread(LinkClient, self.robot, self.config, subscribe=False)
         self.client.listen("feedback", lambda m, *_: self.loop.call_soon_threadsafe(self._on_feedback, m))
@@ -199,7 +203,9 @@ class Bridge:
             msg = json.loads(raw)
             rid = msg.get("rid")
             body = msg.get("body") or {}
-            if msg.get("op") == "send":
+            if msg.get("op") == "ping":  # the page↔server round trip alone (bench/gui.py)
+                reply = {"ok": True}
+            elif msg.get("op") == "send":
                 reply = await self.send(msg.get("kind", ""), body)
             elif msg.get("op") == "ask":
                 reply = await self.ask(msg.get("name", ""), body)

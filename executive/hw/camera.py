@@ -2,23 +2,29 @@
 
 The robot's own head pose is whatever its motions leave; a person watching wants the whole
 workspace in view (every peg, every placemat) and to glance left or right (seed Figure 5.7,
-"change view"). So each frame points the head at the workspace in front of the robot, widens the
-field of view until every feature there fits, adds the viewer's pan, renders, and puts the head
-back exactly: the camera never changes the world a demonstration records or a snapshot restores.
+"change view"). So each frame is taken from the head camera's position, aimed at the places things
+go in front of the robot (pegs, bins, placemats), with the narrowest field of view that shows every
+feature there, turned by the viewer's pan. Nothing of the world is changed by looking.
 
-Cost (measured, bench/gui.py): ER_TINY_RENDERER 320×240 ≈ 25 ms plus ≈ 2 ms PNG encoding, paid on the
-daemon's main thread between motion slices; the daemon renders at most `CAMERA_PERIOD` apart while
-something moves and once after every step.
+Where it runs: `CameraProcess` renders in a child process from a mirror of the world (poses copied
+from the daemon's world, ~1 ms), because a 320×240 ER_TINY_RENDERER frame costs ~25 ms on an idle
+core and over 100 ms on a loaded one — on the daemon's main thread that would delay commands and
+motion by as much. bench/gui.py measures the cost and the frames' age.
 """
 
 from __future__ import annotations
 
+import logging
 import math
+import os
 import struct
+import time
 import zlib
 
 import numpy as np
 import pybullet as p
+
+log = logging.getLogger("executive.camera")
 
 #: one "look left/right" click turns the head this far (rad); the pan stays within ±MAX_PAN of the framing
 PAN_STEP = 0.6
@@ -131,3 +137,131 @@ class HeadCamera:
             need = max(need, abs(float(rel @ left)) / depth / aspect, abs(float(rel @ up)) / depth)
         fov = 2.0 * math.degrees(math.atan(need * 1.2 + 0.1))  # 20% margin plus a little for object size
         return float(min(MAX_FOV, max(MIN_FOV, fov)))
+
+
+# -- rendering beside the robot, not on its thread -------------------------------------------------------
+def mirror_state(world, joints: dict[int, int] | None = None) -> list[tuple]:
+    """Every body's pose and joint positions, in creation order: what a mirror world needs to look the
+    same (bodies are all created up front and never change shape or colour). ~1 ms for 40 bodies."""
+    client = world.client
+    out = []
+    for i in range(p.getNumBodies(physicsClientId=client)):
+        uid = p.getBodyUniqueId(i, physicsClientId=client)
+        n = joints.get(uid) if joints is not None else None
+        if n is None:
+            n = p.getNumJoints(uid, physicsClientId=client)
+            if joints is not None:
+                joints[uid] = n
+        pos, orn = p.getBasePositionAndOrientation(uid, physicsClientId=client)
+        q = tuple(s[0] for s in p.getJointStates(uid, range(n), physicsClientId=client)) if n else ()
+        out.append((pos, orn, q))
+    return out
+
+
+def apply_mirror(world, state: list[tuple]) -> None:
+    client = world.client
+    for i, (pos, orn, q) in enumerate(state):
+        uid = p.getBodyUniqueId(i, physicsClientId=client)
+        p.resetBasePositionAndOrientation(uid, pos, orn, physicsClientId=client)
+        for j, v in enumerate(q):
+            p.resetJointState(uid, j, v, 0.0, physicsClientId=client)
+
+
+def _serve(scenario, width: int, height: int, conn) -> None:
+    """The renderer process: a mirror World of the same scenario; render each posted state, send the PNG back."""
+    import signal
+
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # the daemon's mask blocks it (cli.py)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the daemon, which stops us cleanly
+    os.nice(10)  # on a busy machine the robot, its commands and the pages go first; a frame can wait
+    from executive.hw.world import World
+
+    world = World(scenario)
+    camera = HeadCamera(width, height)
+    conn.send(("ready",))
+    try:
+        while True:
+            msg = conn.recv()
+            if msg[0] == "stop":
+                break
+            _, state, pan, taken = msg
+            started = time.perf_counter()
+            try:
+                apply_mirror(world, state)
+                camera.pan = pan
+                png = camera.png(world)
+            except Exception as exc:  # a bad frame must not end the camera
+                conn.send(("failed", f"{type(exc).__name__}: {exc}"))
+                continue
+            conn.send(("frame", png, taken, time.perf_counter() - started))
+    except (EOFError, OSError, KeyboardInterrupt):
+        pass
+    finally:
+        world.close()
+
+
+class CameraProcess:
+    """The head camera rendered in a child process from a mirror of the world.
+
+    Why: a 320×240 frame costs 25 ms on an idle core and over 100 ms on a loaded one; on the daemon's
+    main thread that delays every command's verdict and every motion slice by as much. Here the main
+    thread only copies the poses (~1 ms) and posts them; the child renders on the other core and a
+    reader thread hands each PNG to `on_frame(png, taken, seconds)`. One frame at a time: while the
+    child renders, `request` says no and the caller asks again later (so frames are never stale).
+    """
+
+    def __init__(self, scenario, on_frame, width: int = 320, height: int = 240) -> None:
+        import multiprocessing
+        import threading
+
+        ctx = multiprocessing.get_context("spawn")  # never fork a process that runs Zenoh's threads
+        self._conn, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_serve, args=(scenario, width, height, child), daemon=True,
+                                 name="executive-camera")
+        self._proc.start()
+        child.close()
+        self._on_frame = on_frame
+        self._busy = True  # until the child says it is ready
+        self._joints: dict[int, int] = {}
+        self._lock = threading.Lock()
+        self._reader = threading.Thread(target=self._read, name="camera-reader", daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        while True:
+            try:
+                msg = self._conn.recv()
+            except (EOFError, OSError):
+                return
+            if msg[0] == "frame":
+                try:
+                    self._on_frame(msg[1], msg[2], msg[3])
+                except Exception:
+                    log.exception("publishing a camera frame failed")
+            elif msg[0] == "failed":
+                log.warning("the camera could not render a frame: %s", msg[1])
+            with self._lock:
+                self._busy = False
+
+    def request(self, world, pan: float) -> bool:
+        """Post the world's state for one frame; False (nothing posted) while the last one renders."""
+        with self._lock:
+            if self._busy or not self._proc.is_alive():
+                return False
+            self._busy = True
+        try:
+            self._conn.send(("render", mirror_state(world, self._joints), pan, time.time()))
+        except (OSError, ValueError):
+            return False
+        return True
+
+    def close(self) -> None:
+        try:
+            self._conn.send(("stop",))
+        except (OSError, ValueError):
+            pass
+        self._proc.join(timeout=10)
+        if self._proc.is_alive():
+            self._proc.terminate()
+            self._proc.join(timeout=5)
+        self._conn.close()

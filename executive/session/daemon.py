@@ -18,7 +18,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 
-from executive.hw.camera import HeadCamera
+from executive.hw.camera import CameraProcess, HeadCamera
 from executive.hw.perception import perceive
 from executive.language import parse_option
 from executive.hw.world import World
@@ -40,7 +40,10 @@ TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 VERDICT_TIMEOUT = 20.0
 PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
 STATE_PERIOD = 0.1  # s between state publications while something moves
-CAMERA_PERIOD = 0.4  # s between camera frames while something moves (PROTOCOL: at least 2 per second)
+CAMERA_PERIOD = 0.3  # s between camera frames while something moves (PROTOCOL: at least 2 per second)
+#: s at least between two frames: steps that end faster than this (speed 0) share one frame, so that
+#: rendering (~25-90 ms) never dominates a fast script; the frame after the last step always comes
+CAMERA_MIN_GAP = 0.1
 CAMERA_IDLE_PERIOD = 5.0  # s between frames while nothing moves (a page that just opened gets one soon)
 #: s between attempts of a library write that failed transiently (locked, disk full); commands are
 #: answered in between, so an interrupt waits at most this long
@@ -88,8 +91,9 @@ class Daemon:
         self._state_due = False
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
-        self.camera = HeadCamera()
+        self.camera = HeadCamera()  # the viewer's pan; the frames themselves render in a child process
         self.camera_enabled = camera
+        self.renderer = CameraProcess(scenario, self._on_frame) if camera else None
         self._frame_due = True
         self._last_frame = 0.0
         #: (seconds to render + encode) per published frame, for bench/gui.py via the view query
@@ -162,16 +166,17 @@ class Daemon:
         self._frame_due = True
 
     def publish_frame(self) -> None:
-        """Render the head camera and publish it (l3d/<robot>/camera, PNG); the cost is kept in frame_times."""
-        started = time.perf_counter()
-        taken = time.time()
-        png = self.camera.png(self.world)
-        took = time.perf_counter() - started
-        self.frame_times.append(took)
+        """Post the world's poses to the camera process (l3d/<robot>/camera follows from its reader thread);
+        costs the main thread ~1 ms. While a frame renders, the frame stays due and is asked for again."""
+        if self.renderer is not None and self.renderer.request(self.world, self.camera.pan):
+            self._last_frame = time.perf_counter()
+            self._frame_due = False
+
+    def _on_frame(self, png: bytes, taken: float, seconds: float) -> None:  # the camera's reader thread
+        self.frame_times.append(seconds)
         del self.frame_times[:-200]
-        self.link.publish_camera(png, "image/png", taken)
-        self._last_frame = time.perf_counter()
-        self._frame_due = False
+        if not self.link.closed:
+            self.link.publish_camera(png, "image/png", taken)
 
     def feedback(self, kind: str, ref: str | None, text: str, data: dict | None = None) -> None:
         self.link.publish_feedback(kind, ref, text, data or {})
@@ -638,7 +643,8 @@ class Daemon:
                 self.publish_state()
             if self.camera_enabled:
                 since = time.perf_counter() - self._last_frame
-                if self._frame_due and (not moved or since >= CAMERA_PERIOD) or since >= CAMERA_IDLE_PERIOD:
+                if self._frame_due and since >= (CAMERA_MIN_GAP if not moved else CAMERA_PERIOD) \
+                        or since >= CAMERA_IDLE_PERIOD:
                     self.publish_frame()
 
     def stop(self, *_args) -> None:
@@ -649,6 +655,8 @@ class Daemon:
             self.run.stop()
         for msg in self.learner.close():
             self.feedback(msg["kind"], None, msg["text"], msg["data"])
+        if self.renderer is not None:
+            self.renderer.close()
         self.link.close()
         while True:  # callers still waiting get an answer
             try:
