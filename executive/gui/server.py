@@ -21,6 +21,7 @@ outgoing queue, and a page that is slow to read gets the newest camera frame, ne
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import logging
 import struct
@@ -228,6 +229,7 @@ def create_app(robot: str, config) -> Starlette:
         return JSONResponse({"robot": robot, "alive": bridge.alive, "pages": len(bridge.pages),
                              "frame": bridge.frame is not None})
 
+    @contextlib.asynccontextmanager
     async def lifespan(_app):
         await bridge.start()
         try:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import logging
 import math
 import os
+import signal
 import struct
 import time
 import zlib
@@ -169,8 +170,6 @@ def apply_mirror(world, state: list[tuple]) -> None:
 
 def _serve(scenario, width: int, height: int, conn) -> None:
     """The renderer process: a mirror World of the same scenario; render each posted state, send the PNG back."""
-    import signal
-
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})  # the daemon's mask blocks it (cli.py)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the daemon, which stops us cleanly
     os.nice(10)  # on a busy machine the robot, its commands and the pages go first; a frame can wait
@@ -218,7 +217,13 @@ class CameraProcess:
         self._conn, child = ctx.Pipe()
         self._proc = ctx.Process(target=_serve, args=(scenario, width, height, child), daemon=True,
                                  name="executive-camera")
-        self._proc.start()
+        # multiprocessing's resource tracker unblocks SIGINT/SIGTERM in this thread when it starts; the
+        # daemon blocks them to take them synchronously (link.ShutdownSignals), so put the mask back
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, [])
+        try:
+            self._proc.start()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         child.close()
         self._on_frame = on_frame
         self._busy = True  # until the child says it is ready
