@@ -471,7 +471,7 @@ class Daemon:
             try:
                 touched = rename_subtask(self.library, old.strip(), new.strip())
             except (ValueError, KeyError) as exc:
-                return {"ok": False, "error": str(exc).strip("'\"")}
+                return {"ok": False, "error": str(exc.args[0]) if exc.args else str(exc)}
             if self.teach is not None:  # the demonstration in progress offers the new name from now on
                 self.teach.matcher, self.teach.library_policy = offers_for(self.library)
             self.feedback("success", None, f"renamed {old} to {new}", {"renamed": {"old": old, "new": new},

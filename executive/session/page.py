@@ -201,8 +201,7 @@ def library_listing(library) -> dict:
 def rename_subtask(library, old: str, new: str) -> list[str]:
     """Rename a subtask everywhere (each task policy that calls it, and its own diagram); the tasks touched.
     Raises ValueError naming the known subtasks or why the new name cannot be used."""
-    from executive.decision import HierarchicalPolicy
-    from executive.decision.policy import policy_from_json
+    from executive.decision import policy_from_json
 
     touched = []
     pending = []
@@ -211,7 +210,7 @@ def rename_subtask(library, old: str, new: str) -> list[str]:
         for who in sorted({v["instructor"] for v in versions}, key=lambda x: x or ""):
             newest = max(v["version"] for v in versions if v["instructor"] == who)
             policy = policy_from_json(library.load_diagram(task, version=newest)[1], task)
-            if not isinstance(policy, HierarchicalPolicy) or old not in policy.subtasks:
+            if old not in getattr(policy, "subtasks", {}):
                 continue
             policy.rename(old, new)  # ValueError when the name is taken or malformed: nothing stored yet
             pending.append((task, who, policy))
@@ -221,7 +220,7 @@ def rename_subtask(library, old: str, new: str) -> list[str]:
         raise ValueError(f"no subtask named '{old}'; known subtasks: {', '.join(known) or 'none'}")
     for task, who, policy in pending:
         library.save_diagram(task, policy.to_json(), instructor=who,
-                             meta={"format": "hierarchical", "source": f"rename {old} -> {new}"})
+                             meta={"format": policy.kind, "source": f"rename {old} -> {new}"})
         touched.append(task if who is None else f"{task} ({who})")
     if own:
         library.rename_diagram(old, new)

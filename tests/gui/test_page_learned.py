@@ -128,7 +128,8 @@ def test_rename_a_learned_subtask_from_the_page(copy_of, browser):
         box.fill("move to B")  # not a name: refused with the reason, nothing renamed
         n = len(log_texts(page))
         skills.get_by_role("button", name="Save name").click()
-        assert "rename fetch_put" in wait_log(page, lambda t: t.startswith("REFUSED"), after=n)
+        refusal = wait_log(page, lambda t: t.startswith("REFUSED"), after=n)
+        assert "rename fetch_put" in refusal and "letters, digits and underscores" in refusal, refusal
         skills.get_by_role("button", name="Rename fetch_put", exact=True).click()
         skills.get_by_role("textbox", name="New name for fetch_put").fill("carry")
         skills.get_by_role("button", name="Save name").click()
