@@ -110,3 +110,20 @@ def test_a_predicate_name_taken_twice_fails(tmp_path):
             def holding(b):
                 return True, ""
             """)
+
+
+def test_hw_and_skills_never_import_a_domain():
+    """The generic layers reach a domain only through the registry the scenario names (hw/domain.py)."""
+    import ast
+    from pathlib import Path
+
+    import executive
+    root = Path(executive.__file__).parent
+    offenders = []
+    for layer in ("hw", "skills"):
+        for path in (root / layer).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text())):
+                names = [node.module or ""] if isinstance(node, ast.ImportFrom) else \
+                    [a.name for a in node.names] if isinstance(node, ast.Import) else []
+                offenders += [f"{path.relative_to(root)}: {n}" for n in names if n.startswith("executive.domains")]
+    assert offenders == []
