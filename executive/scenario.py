@@ -80,12 +80,13 @@ def _colour(value: object) -> Colour:
             raise ValueError(f"unknown colour '{value}'; named colours: {', '.join(sorted(NAMED_COLOURS))}"
                              " (or give [r, g, b, a])")
         return NAMED_COLOURS[value]
-    seq = list(value)  # type: ignore[arg-type]
-    if len(seq) == 3:
-        seq.append(1.0)
+    if not isinstance(value, (list, tuple)):
+        raise ValueError("a colour is a name or [r, g, b(, a)] with components in 0..1")
+    seq = [*value, 1.0] if len(value) == 3 else list(value)
     if len(seq) != 4 or not all(isinstance(c, (int, float)) and 0 <= c <= 1 for c in seq):
         raise ValueError("a colour is a name or [r, g, b(, a)] with components in 0..1")
-    return tuple(float(c) for c in seq)  # type: ignore[return-value]
+    r, g, b, a = (float(c) for c in seq)
+    return (r, g, b, a)
 
 
 FixtureKind = Literal["table", "peg", "bin", "surface", "counter", "shelf", "stove", "sink", "refrigerator",

@@ -514,9 +514,10 @@ class World:
         return not self.goal_unmet()
 
     def close(self) -> None:
-        if self.client is not None and p.isConnected(self.client):
+        """Disconnect once (closing twice is harmless: the client id is forgotten as -1)."""
+        if self.client >= 0 and p.isConnected(self.client):
             p.disconnect(self.client)
-        self.client = None  # type: ignore[assignment]
+        self.client = -1
 
     def __enter__(self) -> "World":
         return self
