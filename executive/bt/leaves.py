@@ -29,6 +29,8 @@ class Outcome:
     status: str  # success | failed | refused
     reason: str | None = None
     retries: int = 0
+    #: after a success: what the skill's effects predicted and perception did not show
+    surprises: tuple[str, ...] = ()
 
 
 def _client(name: str, keys: dict[str, Access], namespace: str) -> py_trees.blackboard.Client:
@@ -102,7 +104,8 @@ class SkillLeaf(py_trees.behaviour.Behaviour):
         if self.run.status == "running":
             self.feedback_message = f"{self.run.instruction.text}: {self.run.motion.description}"  # type: ignore[union-attr]
             return Status.RUNNING
-        self.bb.outcome = Outcome(self.run.instruction, self.run.status, self.run.reason, self.run.retries)
+        self.bb.outcome = Outcome(self.run.instruction, self.run.status, self.run.reason, self.run.retries,
+                                  tuple(self.run.surprises))
         self.feedback_message = self.run.reason or self.run.status
         return Status.SUCCESS if self.run.status == "success" else Status.FAILURE
 

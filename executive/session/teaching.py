@@ -29,6 +29,8 @@ class CommandResult:
     reason: str | None = None
     step: Step | None = None
     instruction: Instruction | None = None
+    #: features the skill's effects predicted that perception reports otherwise (see skills/effects.py)
+    surprises: tuple[str, ...] = ()
 
 
 @dataclass
@@ -213,7 +215,7 @@ class TeachingSession:
         self._undo.append(_Done(cur.snapshot, step))  # type: ignore[arg-type]
         if self.matcher is not None and cur.chosen_by == "instructor":
             self.matcher.observe(step.state_before, step.instruction)
-        return CommandResult(instruction.text, outcome.status, outcome.reason, step, instruction)
+        return CommandResult(instruction.text, outcome.status, outcome.reason, step, instruction, outcome.surprises)
 
     # -- known subtasks: offered, selected, completed by the robot (seed 5.6) --------------------------
     def suggestions(self) -> list[dict]:

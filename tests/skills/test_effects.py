@@ -68,3 +68,19 @@ def test_a_mismatch_between_effects_and_perception_is_reported(tmp_path, monkeyp
         assert run.run() == "success", run.reason
         assert run.surprises == ["expected red box = table, perceived right gripper"]
         assert "snatch red box: expected red box = table, perceived right gripper" in caplog.text
+
+
+def test_the_teaching_session_reports_the_surprise_with_the_step(tmp_path, monkeypatch):
+    (tmp_path / "wrong_effects.py").write_text(textwrap.dedent(WRONG))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    from executive.scenario import Scenario
+    from executive.session.teaching import TeachingSession
+    src = load_scenario("box_sorting").model_dump(mode="json")
+    scenario = Scenario.model_validate({**src, "verbs": ["pick up", "put", "snatch", "done"], "domain": "wrong_effects"})
+    with World(scenario) as world:
+        session = TeachingSession(world, None, task="box_sorting", instructor="t", scenario="box_sorting")
+        session.start()
+        normal = session.command("pick up green box")
+        assert normal.status == "success" and normal.surprises == ()
+        odd = session.command("snatch red box")
+        assert odd.status == "success" and odd.surprises == ("expected red box = table, perceived right gripper",)
