@@ -119,3 +119,17 @@ def test_risotto_figures_from_a_studies_library(tmp_path):
     page = (out / "index.html").read_text()
     (row,) = cells(page, "fig_6_12")[:1] if len(learned["subtasks"]) == 1 else [cells(page, "fig_6_12")[0]]
     assert row[0] in learned["subtasks"]
+
+
+def test_daemon_recorded_runs_replay_exactly(fresh):
+    """Acceptance 1 on records the daemon wrote over Zenoh (the fresh report's study), corrected runs too."""
+    from replay_helpers import replay_json
+
+    out, _ = fresh
+    numbers = json.loads((out / "report.json").read_text())
+    runs = numbers["corrections"]["hanoi"]
+    corrected = next(r["id"] for r in runs if r["corrections"] >= 2)
+    for rid in ("demo-000007", runs[0]["id"], corrected, runs[-1]["id"]):  # the detour demo, first, corrected, last
+        doc = replay_json(out / "library", rid)
+        assert doc["matches"], (rid, [f for f in doc["frames"] if not f["restored_matches"]])
+        assert all(f["pose_error"] is not None and f["pose_error"] <= 1e-6 for f in doc["frames"]), rid
