@@ -2,7 +2,8 @@
 
 Each row builds a fresh World (PyBullet start-up included), runs the script through a
 TeachingSession without a library, and reports wall and simulated seconds, and how much of the
-wall time per instruction went into planning its motion (IK, collision checks, path search). Run:
+wall time per instruction went into planning its motion (IK, collision checks, path search); CPU
+seconds beside wall seconds, because on a shared machine the wall clock also counts others' work. Run:
 
     python bench/sim_speed.py [--repeat N]
 
@@ -46,7 +47,7 @@ CASES = [
 
 
 def replay(scenario_name: str, instructions: list[str]) -> dict:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     scenario = load_scenario(scenario_name)
     world = World(scenario)
     try:
@@ -57,7 +58,7 @@ def replay(scenario_name: str, instructions: list[str]) -> dict:
             statuses = [session.command(text).status for text in instructions]
         session.finish()
         t2 = time.perf_counter()
-        return {"n": len(instructions), "total": t2 - t0, "startup": t1 - t0, "run": t2 - t1,
+        return {"n": len(instructions), "total": t2 - t0, "cpu": time.process_time() - c0, "startup": t1 - t0, "run": t2 - t1,
                 "plan": sum(s for _, s, _ in plans) / max(len(instructions), 1),
                 "sim": world.sim_time, "goal": world.goal_reached(),
                 "ok": sum(1 for s in statuses if s == "success")}
@@ -69,7 +70,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=1, help="runs per row; the median is reported")
     args = ap.parse_args()
-    header = (f"{'scenario':<14} {'script':<36} {'instr':>5} {'ok':>4} {'goal':>5} {'wall s':>7} "
+    header = (f"{'scenario':<14} {'script':<36} {'instr':>5} {'ok':>4} {'goal':>5} {'wall s':>7} {'cpu s':>6} "
               f"{'start s':>7} {'s/instr':>8} {'plan ms/instr':>13} {'sim s':>7} {'sim/wall':>8}")
     print(header)
     print("-" * len(header))
@@ -78,7 +79,7 @@ def main() -> None:
         r = sorted(runs, key=lambda x: x["total"])[len(runs) // 2]
         per = statistics.median(x["run"] / max(x["n"], 1) for x in runs)
         plan = statistics.median(x["plan"] for x in runs) * 1000
-        print(f"{name:<14} {label:<36} {r['n']:>5} {r['ok']:>4} {str(r['goal']):>5} {r['total']:>7.2f} "
+        print(f"{name:<14} {label:<36} {r['n']:>5} {r['ok']:>4} {str(r['goal']):>5} {r['total']:>7.2f} {r['cpu']:>6.2f} "
               f"{r['startup']:>7.2f} {per:>8.4f} {plan:>13.1f} {r['sim']:>7.0f} {r['sim'] / r['total']:>8.1f}")
 
 
