@@ -589,7 +589,8 @@ def pour_motion(world: World, arm: str, target: str, seconds: float, effect) -> 
 
 def _tilt(world: World, arm: str, q: np.ndarray, quat: np.ndarray, ignore: set[str]) -> list[np.ndarray]:
     """Waypoints that tip the held object POUR_TILT about a horizontal axis through its centre
-    (sideways first, then forward, whichever the arm can do freely); [] when none can."""
+    (about the axis across the robot first, then the forward one, whichever the arm can do freely);
+    [] when none can (the pour then happens level)."""
     allow = _allow(ignore)
     held = world.held[arm]
     saved = world.robot.arm_q(arm)
@@ -602,7 +603,10 @@ def _tilt(world: World, arm: str, q: np.ndarray, quat: np.ndarray, ignore: set[s
     _, _, yaw = world.robot.base()
     fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
     side = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
-    for axis in (fwd, -fwd, side, -side):
+    # about the axis across the robot first, the way that brings the source's bottom up towards
+    # the head camera: it then stays in view in front of the forearm, not behind it
+    across = side if arm == "left" else -side
+    for axis in (across, -across, -fwd, fwd):
         out, seed, ok = [], q, True
         for f in (0.33, 0.66, 1.0):
             r = _axis_rot(axis, POUR_TILT * f)
