@@ -177,7 +177,7 @@ def test_tutorial_on_first_visit_only(robot, browser):
     context = browser.new_context(viewport={"width": 390, "height": 844})
     page = context.new_page()
     page.goto(server.url)
-    tutorial = page.get_by_role("region", name="Tutorial")
+    tutorial = page.get_by_role("dialog", name="Tutorial")
     assert tutorial.is_visible()
     assert "step 1 of" in tutorial.inner_text()
     page.get_by_role("button", name="Next").click()
@@ -188,9 +188,9 @@ def test_tutorial_on_first_visit_only(robot, browser):
     page.reload()
     page.get_by_role("button", name="Start demonstration").wait_for()
     page.wait_for_timeout(300)
-    assert not page.get_by_role("region", name="Tutorial").is_visible()
+    assert not page.get_by_role("dialog", name="Tutorial").is_visible()
     page.get_by_role("button", name="Tutorial", exact=True).click()  # re-opened on request
-    assert page.get_by_role("region", name="Tutorial").is_visible()
+    assert page.get_by_role("dialog", name="Tutorial").is_visible()
     steps = []
     for _ in range(30):
         steps.append(page.locator("#tut-title").inner_text())
@@ -199,7 +199,7 @@ def test_tutorial_on_first_visit_only(robot, browser):
         page.get_by_role("button", name="Next").click()
     assert any("skill" in s.lower() for s in steps), steps  # it teaches how to use learned skills
     page.get_by_role("button", name="Close tutorial").click()
-    assert not page.get_by_role("region", name="Tutorial").is_visible()
+    assert not page.get_by_role("dialog", name="Tutorial").is_visible()
     context.close()
 
 
