@@ -84,14 +84,26 @@ class InfluenceDiagram:
 
     # -- structure -------------------------------------------------------------------------
     def _check_acyclic(self) -> None:
-        g = nx.DiGraph()
-        g.add_nodes_from(self._features)
         for f, ps in self._parents.items():
             for p in ps:
                 if p not in self._pos:
                     raise ValueError(f"parent {p!r} of {f!r} is not a feature")
-                g.add_edge(p, f)
-        if not nx.is_directed_acyclic_graph(g):
+        # Kahn's algorithm: every feature must get removed once its parents are
+        indegree = {f: len(ps) for f, ps in self._parents.items()}
+        children: dict[str, list[str]] = {f: [] for f in self._features}
+        for f, ps in self._parents.items():
+            for p in ps:
+                children[p].append(f)
+        ready = [f for f, d in indegree.items() if d == 0]
+        seen = 0
+        while ready:
+            f = ready.pop()
+            seen += 1
+            for c in children[f]:
+                indegree[c] -= 1
+                if indegree[c] == 0:
+                    ready.append(c)
+        if seen != len(self._features):
             raise ValueError("the feature graph has a cycle")
         for p in self._dparents:
             if p not in self._pos:

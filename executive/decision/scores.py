@@ -111,7 +111,9 @@ class FamilyScorer:
         self.X, self.w, self.sizes, self.kind, self.prior = X, w, sizes, kind, prior
         self.n = float(w.sum())
         self._logn = float(np.log(self.n)) if self.n > 0 else 0.0
-        self._cols = [np.ascontiguousarray(X[:, i]) for i in range(X.shape[1])]
+        self._colmat = np.ascontiguousarray(X.T)  # one row per column: candidates are gathered at once
+        self._cols = list(self._colmat)
+        self._size_arr = np.asarray(sizes, dtype=np.int64)
         self._sizes = [int(x) for x in sizes]
         self._cache: dict[tuple[int, tuple[int, ...]], float] = {}
         self._groups: dict[tuple[int, ...], tuple[np.ndarray, int]] = {(): (np.zeros(len(X), dtype=np.int64), 1)}
@@ -184,13 +186,16 @@ class FamilyScorer:
             inv, nq = self.groups(base)
             r = self._sizes[child]
             n = len(inv)
-            spans = np.array([nq * self._sizes[c] for c in cs], dtype=np.int64)
+            idx = np.array(cs, dtype=np.int64)
+            sz = self._size_arr[idx]
+            spans = nq * sz
             offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
-            codes = np.concatenate([inv * self._sizes[c] + self._cols[c] for c in cs]) + np.repeat(offsets, n)
-            w = np.tile(self.w, len(cs))
+            codes = (inv[None, :] * sz[:, None] + self._colmat[idx] + offsets[:, None]).ravel()
+            w = np.broadcast_to(self.w, (len(cs), n)).ravel()
             total = int(spans.sum())
             nj = np.bincount(codes, weights=w, minlength=total)
-            fam = np.bincount(codes * r + np.tile(self._cols[child], len(cs)), weights=w, minlength=total * r)
+            fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (len(cs), n)).ravel(), weights=w,
+                              minlength=total * r)
             with np.errstate(divide="ignore", invalid="ignore"):
                 tj = np.where(nj > 0, nj * np.log(nj), 0.0)
                 tf = np.where(fam > 0, fam * np.log(fam), 0.0)
