@@ -253,7 +253,10 @@ function onFeedback(msg, live) {
     const row = addEntry(msg.kind, CUE_LABEL[msg.kind] || msg.kind, text);
     if (msg.kind === "progress") page.progressRows.set(msg.ref, row);
   }
-  if (["success", "error", "done"].includes(msg.kind)) page.progressRows.delete(msg.ref);
+  if (["success", "error", "done"].includes(msg.kind) && page.progressRows.has(msg.ref)) {
+    page.progressRows.get(msg.ref).remove();  // the running line was transient: ack, then the outcome
+    page.progressRows.delete(msg.ref);
+  }
   if (msg.kind === "ack" && msg.ref) {
     const t0 = page.sentAt.get(msg.ref), now = performance.now();
     if (t0 !== undefined) { page.ackTimes.push(now - t0); page.sentAt.delete(msg.ref); } else page.ackShownAt.set(msg.ref, now);
