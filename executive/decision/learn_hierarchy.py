@@ -378,15 +378,22 @@ def learn_policy(demos: Iterable[Any], *, task: str, library_subtasks=None, inst
     per_top = list(enumerate(seg.top))
     feats = sorted({f for s, _o, _w in top_rows for f, v in s.items() if f not in hidden_top and v is not None})
     top_parents = min(max(len(feats), 1), TOP_MAX_PARENTS) if max_parents is None else max_parents
-    diagrams[task] = fit(task, per_top, hidden_top, top_parents)
     whole: tuple[str, ...] = ()
-    rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
-    if _unreproduced(diagrams[task], rows) > 0:
+    key = ("situation", tuple(hidden_top), tuple(feats))
+    known_need = ("needs situation", tuple(hidden_top), tuple(feats))
+    needs = known_need in seg.graphs  # the shared policy (own weights) found the bounded diagram wanting
+    if not needs:
+        diagrams[task] = fit(task, per_top, hidden_top, top_parents)
+        rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w) for s, o, w in top_rows]
+        needs = _unreproduced(diagrams[task], rows) > 0
+        if needs and weights == own:
+            seg.graphs[known_need] = {}
+    if needs:
         # a long sequential task (risotto): no few features tell every demonstrated situation
-        # apart, so the task also sees the whole state as one feature (see whole_value)
-        # which features tell the situations apart is the demonstrations', not an instructor's:
-        # chosen once with their own weights and shared by every instructor's policy
-        key = ("situation", tuple(hidden_top), tuple(feats))
+        # apart, so the task also sees the whole state as one feature (see whole_value).
+        # Which features tell the situations apart is the demonstrations', not an instructor's:
+        # chosen once with their own weights and shared by every instructor's policy (which
+        # then skips the bounded diagram the shared policy already found wanting)
         if key not in seg.graphs:
             own_rows = [(s, o, own[di]) for di, one in per_top for s, o in one]
             own_rows = [({f: v for f, v in s.items() if f not in hidden_top and v is not None}, o, w)
