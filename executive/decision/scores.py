@@ -214,3 +214,46 @@ class FamilyScorer:
         cs = [c for c in candidates if c not in parents]
         if cs:
             self.extension_scores(child, parents, cs)
+
+    def prefill_level(self, child: int, prefixes: Sequence[tuple[int, ...]],
+                      candidates: Sequence[Sequence[int]]) -> None:
+        """extension_scores for many parent sets at once: every (prefix, candidate) pair of one
+        enumeration level counted in one bincount (BIC only; results equal __call__'s)."""
+        if self.kind != "bic":
+            return
+        pairs = [(k, c) for k, (ps, cs) in enumerate(zip(prefixes, candidates)) for c in cs
+                 if (child, tuple(sorted(ps + (c,)))) not in self._cache]
+        if len(pairs) < 2:
+            for k, c in pairs:
+                self(child, prefixes[k] + (c,))
+            return
+        groups = [self.groups(tuple(sorted(ps))) for ps in prefixes]
+        inv = np.stack([g[0] for g in groups])
+        nq = np.array([g[1] for g in groups], dtype=np.int64)
+        pk = np.array([k for k, _ in pairs], dtype=np.int64)
+        pc = np.array([c for _, c in pairs], dtype=np.int64)
+        sz = self._size_arr[pc]
+        spans = nq[pk] * sz
+        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
+        n = inv.shape[1]
+        r = self._sizes[child]
+        codes = (inv[pk] * sz[:, None] + self._colmat[pc] + offsets[:, None]).ravel()
+        w = np.broadcast_to(self.w, (len(pairs), n)).ravel()
+        total = int(spans.sum())
+        nj = np.bincount(codes, weights=w, minlength=total)
+        fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (len(pairs), n)).ravel(), weights=w,
+                          minlength=total * r)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
+            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
+        lj = np.add.reduceat(tj, offsets)
+        lf = np.add.reduceat(tf, offsets * r)
+        q0 = np.ones(len(prefixes))
+        for k, ps in enumerate(prefixes):
+            for p in ps:
+                q0[k] *= self._sizes[p]
+        pen = 0.5 * self._logn * (r - 1)
+        for t, (k, c) in enumerate(pairs):
+            self._cache[(child, tuple(sorted(prefixes[k] + (c,))))] = \
+                float(lf[t] - lj[t]) - pen * float(q0[k]) * self._sizes[c]
+

@@ -202,9 +202,9 @@ def decision_parents(scorer: FamilyScorer, features: Sequence[int], decision: in
     if n_sets <= EXHAUSTIVE_LIMIT and not greedy:
         # every family of the enumeration, scored in batches (one per prefix), before it runs
         for size in range(k):
-            for ps in combinations(features, size):
-                later = features[features.index(ps[-1]) + 1:] if ps else features
-                scorer.prefill(decision, ps, later)
+            prefixes = list(combinations(features, size))
+            scorer.prefill_level(decision, prefixes,
+                                 [features[features.index(ps[-1]) + 1:] if ps else features for ps in prefixes])
         best, best_key = (), key(())
         for size in range(1, k + 1):
             for ps in combinations(features, size):
