@@ -39,6 +39,8 @@ COMMANDS: dict[str, str] = {
     "replay": "step through a recorded demonstration or execution in simulation (check, pictures, HTML)",
     "correct-at": "correct an ended execution at step K after the fact, and run on from there",
     "report": "write the studies' HTML report with plots next to the seed's numbers",
+    "router": "run a Zenoh router that robots and instructors on other machines connect to (a fleet)",
+    "robots": "list the live robots behind a router (or one daemon) with their scenario, mode and task",
 }
 
 class _Subparsers:

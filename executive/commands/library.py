@@ -14,17 +14,23 @@ def register(sub) -> None:
                                    " everywhere (its diagram versions and every task that calls it). `withdraw ID`:"
                                    " take a correction back (ids from `library --kind correction`); it is kept,"
                                    " marked withdrawn, and the task is relearned without it.")
-    p.add_argument("action", nargs="*", metavar="ACTION", help="stats TASK | rename OLD NEW | withdraw ID")
+    p.add_argument("action", nargs="*", metavar="ACTION",
+                   help="stats TASK | rename OLD NEW | withdraw ID | pull --from ROBOT NAME | search WORDS [--fleet]")
     p.add_argument("--task", help="only this task's records")
     p.add_argument("--kind", choices=("demonstration", "execution", "diagram", "correction"),
                    help="only records of this kind")
     p.add_argument("--json", action="store_true", help="one JSON object per record; its fields: README.md, section JSON outputs")
+    from executive.commands import fleet_library  # `library pull --from ROBOT NAME`, `library search WORDS [--fleet]`
+    fleet_library.add_options(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     if args.action:
         verb, rest = args.action[0], args.action[1:]
+        if verb in ("pull", "search"):
+            from executive.commands import fleet_library
+            return fleet_library.run(args)
         if verb == "stats" and len(rest) == 1:
             return stats(args, rest[0])
         if verb == "rename" and len(rest) == 2:
@@ -32,7 +38,8 @@ def run(args) -> int:
         if verb == "withdraw" and len(rest) == 1:
             return withdraw(args, rest[0])
         raise InputError(f"unknown library action {' '.join(args.action)!r}; valid: `library stats TASK`,"
-                         " `library rename OLD NEW`, `library withdraw ID`, or no action to list records")
+                         " `library rename OLD NEW`, `library withdraw ID`, `library pull --from ROBOT NAME`,"
+                         " `library search WORDS [--fleet]`, or no action to list records")
     library = open_library(args)
     try:
         infos = library.records(task=args.task, kind=args.kind)

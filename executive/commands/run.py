@@ -89,7 +89,8 @@ def run(args) -> int:
     except (LinkError, ScenarioError) as exc:
         library.close()
         raise InputError(str(exc)) from exc
-    where = ", ".join(args.listen or ["tcp/127.0.0.1:7447"]) if not args.zenoh_config else args.zenoh_config
+    where = (args.zenoh_config or ", ".join(args.listen or ([] if args.connect else ["tcp/127.0.0.1:7447"]))
+             + "".join(f" (via {ep})" for ep in args.connect or []))
     if not args.quiet:
         print(f"executive: serving {scenario.name} as l3d/{args.robot} on {where}; library {library.path}",
               file=sys.stderr, flush=True)

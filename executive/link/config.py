@@ -48,8 +48,11 @@ def make_config(role: Role = "client", *, listen: str | Sequence[str] | None = N
         except Exception as exc:  # zenoh raises its own error type with the JSON5 position
             raise ConfigError(f"--zenoh-config {os.fspath(zenoh_config)!r}: {exc}") from None
     if role == "daemon":
-        listen_eps = _endpoints(listen) or [DEFAULT_ENDPOINT]
         connect_eps = _endpoints(connect)
+        # a daemon that connects to a router needs no port of its own (two of them would fight for 7447)
+        listen_eps = _endpoints(listen) or ([] if connect_eps else [DEFAULT_ENDPOINT])
+        if connect_eps and not listen_eps and mode == "peer":
+            mode = "client"  # measured: a router forwards between its clients and peers, not peer to peer
     else:
         listen_eps = _endpoints(listen)  # a client needs no open port
         connect_eps = _endpoints(connect) or [DEFAULT_ENDPOINT]

@@ -106,6 +106,8 @@ class Daemon:
         self.learner = OnlineLearner(library)  # relearns in the background after demonstrations and corrections
         self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
                                queries={name: self._asker(name) for name in ("view", "vocabulary", "choices", "library")})
+        from executive.session.fleet_serve import FleetQueryables  # l3d/<robot>/library/** and status (fleet)
+        self.fleet = FleetQueryables(self.link._session, robot, self._asker("fleet"))
         self.publish_state()
 
     # -- the Zenoh side (callback threads) ---------------------------------------------------------
@@ -478,6 +480,10 @@ class Daemon:
                                                                       "tasks": touched})
             return {"ok": True, "renamed": {"old": old, "new": new}, "tasks": touched}
         return {"ok": False, "error": f"library query action {action!r} is unknown; valid: list, rename"}
+
+    def _ask_fleet(self, req: dict) -> dict:
+        from executive.session.fleet import daemon_answer
+        return daemon_answer(self, req["path"])
 
     def _version(self, task: str, instructor: str | None) -> int | None:
         """The diagram version a run of `task` decides with (as load_policy picks it)."""

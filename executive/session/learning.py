@@ -116,7 +116,10 @@ def task_policies(library: Library, *, exclude: str | None = None) -> list[Polic
 
 def other_subtasks(library: Library, task: str) -> list[Policy]:
     """Policies of other tasks, whose subtasks a new task may reuse (life-long learning)."""
-    return [p for p in task_policies(library, exclude=task) if p.subtasks]
+    from executive.session.fleet import imported_policy  # subtasks pulled from other robots (fleet.py)
+    own = [p for p in task_policies(library, exclude=task) if p.subtasks]
+    pulled = imported_policy(library, exclude={n for p in own for n in p.subtasks})
+    return own + ([pulled] if pulled else [])
 
 
 def subtask_library(library: Library):
@@ -129,6 +132,10 @@ def subtask_library(library: Library):
     for policy in task_policies(library):
         for sub, pair in policy.library().items():
             known.setdefault(sub, pair)
+    from executive.session.fleet import imported_policy  # subtasks pulled from other robots (fleet.py)
+    pulled = imported_policy(library, exclude=known)
+    for sub, pair in (pulled.library() if pulled else {}).items():
+        known.setdefault(sub, pair)
     if not known:
         return None, None
     root: InfluenceDiagram = learn([({}, "done")])
