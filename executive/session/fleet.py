@@ -115,15 +115,15 @@ def _keywords(library: Library, task: str | None) -> list[str]:
 
 def index(library: Library, robot: str, scenario: str | None = None) -> dict:
     """The `library/index` document: every task and subtask this library can give away."""
-    from executive.session.learning import NothingToLearn, load_policy
+    from executive.decision import policy_from_json
     tasks = []
     for name in library.diagram_names(kind="task"):
-        entry = _newest(library, name)
+        entry = _newest(library, name)  # the shared policy (what a run without instructor uses)
         if entry is None:
             continue
         try:
-            policy = load_policy(library, name)
-        except (NothingToLearn, ValueError):
+            policy = policy_from_json(library.load_diagram(name, version=entry["version"])[1], name)
+        except (KeyError, ValueError, TypeError):
             continue
         texts = [t for st in policy.subtasks.values() for t in st.flat]
         demo_texts = [s.instruction for r in library.demonstrations(name, complete_only=True) for s in r.steps]
