@@ -103,6 +103,19 @@ class Runner:
         self.ticks += 1
         return self.root.status
 
+    def close(self) -> None:
+        """Unregister every blackboard client of this tree and clear its keys. py_trees keeps clients
+        and key values in class-level dicts, so a tree that is simply dropped stays reachable from
+        there with everything its keys hold (≈190 KB per autonomous run, measured): call this when
+        the tree is done."""
+        clients = [self.bb] + [node.bb for node in self.root.iterate()
+                               if isinstance(getattr(node, "bb", None), py_trees.blackboard.Client)]
+        for client in clients:
+            try:
+                client.unregister(clear=True)
+            except KeyError:  # already unregistered
+                pass
+
     def busy(self) -> bool:
         """A leaf is running (not merely waiting for an instruction or an answer)."""
         return self.step_node.status == Status.RUNNING and self.source.status != Status.RUNNING

@@ -62,6 +62,11 @@ def make_config(role: Role = "client", *, listen: str | Sequence[str] | None = N
     _insert(cfg, "connect/endpoints", connect_eps, "--connect")
     _insert(cfg, "scouting/multicast/enabled", False, "scouting")
     _insert(cfg, "scouting/delay", 0, "scouting")
+    # Zenoh's shared memory (on by default) maps a 16 MiB pool per peer session once a payload over a
+    # few KB arrives, and keeps it after the session closes: the daemon grew ≈16 MB per client that
+    # ever sent a large request (measured; a soak of reconnecting clients grew without bound). The
+    # payloads here are small JSON and a camera frame; loopback TCP carries them well.
+    _insert(cfg, "transport/shared_memory/enabled", False, "shared memory")
     if role == "client":
         # a client started before its daemon retries quickly, so waiting on liveliness is not slowed
         # by Zenoh's default 1-4 s reconnection period

@@ -9,7 +9,9 @@ because the main loop sleeps on the command queue rather than on a timer.
 
 from __future__ import annotations
 
+import collections
 import itertools
+import json
 import logging
 import os
 import queue
@@ -17,6 +19,8 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from executive.hw.camera import CameraProcess, HeadCamera
 from executive.hw.perception import perceive
@@ -50,6 +54,8 @@ CAMERA_IDLE_PERIOD = 5.0  # s between frames while nothing moves (a page that ju
 LIBRARY_RETRY = 0.2
 #: s a command's own library write may stall before that command is refused (nothing of it stored)
 COMMAND_STALL = 3.0
+#: demonstrations one instructor may open per minute (each is a library record that stays, even aborted)
+DEMONSTRATION_QUOTA = 30
 
 
 @dataclass
@@ -79,6 +85,8 @@ class Daemon:
         self._ids = itertools.count(1)
         self._stop = threading.Event()
         self.world = self._new_world(None)
+        #: placement (JSON, "" = the scenario's own) -> the snapshot of a world just built with it
+        self._pristine: collections.OrderedDict[str, object] = collections.OrderedDict({"": self.world.snapshot()})
         self.teach: TeachingSession | None = None  # a demonstration in progress
         self.free: TeachingSession | None = None  # instructions outside a demonstration (not recorded)
         self.run: ExecutionSession | None = None
@@ -102,6 +110,7 @@ class Daemon:
         self._in_command: str | None = None  # the kind of command being handled (its writes may give up)
         self._after_stall: list = []  # interrupts accepted during a stall, applied once it is over
         self._signals = None
+        self._starts: dict[str | None, collections.deque] = {}  # demonstration start times per instructor
         library.guard(self._library_stalled, self._library_resumed, busy_timeout=0.1)
         self.learner = OnlineLearner(library)  # relearns in the background after demonstrations and corrections
         self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
@@ -133,12 +142,37 @@ class Daemon:
         return World(self.scenario, initial=initial, seed=self.seed, noise=self.noise, goal=self.goal, gui=self.gui)
 
     def _replace_world(self, initial: dict | None) -> None:
-        world = self._new_world(initial)  # validate first: a bad initial leaves the old world in place
-        self.world.close()
-        self.world = world
+        """A fresh world for a demonstration or a run: the one world put back to the pristine state of
+        `initial`. Creating a PyBullet world and disconnecting it leaks ≈0.5 MB of native memory each
+        time (measured), so every start used to grow the daemon; the pristine snapshot of each distinct
+        placement is made once (validated by building that world) and kept, the most recent 32."""
+        key = json.dumps(initial, sort_keys=True) if initial else ""
+        snap = self._pristine.get(key)
+        if snap is None:
+            fresh = self._new_world(initial)  # validate first: a bad initial leaves the world as it is
+            try:
+                snap = fresh.snapshot()
+            finally:
+                fresh.close()
+            self._pristine[key] = snap
+            while len(self._pristine) > 32:
+                self._pristine.popitem(last=False)
+        else:
+            self._pristine.move_to_end(key)
+        self.world.restore(snap)
+        self.world.rng = np.random.default_rng(self.seed)  # as a newly built world's
+        self._release(self.free)
         self.free = None
-        self._pace_sim = world.sim_time
+        self._pace_sim = self.world.sim_time
         self._pace_wall = time.perf_counter()
+
+    @staticmethod
+    def _release(session) -> None:
+        """Let go of a finished session's behaviour tree: py_trees keeps every blackboard client and
+        key in class-level dicts, so a dropped tree stays reachable (≈14 KB per run, measured)."""
+        runner = getattr(session, "runner", None)
+        if runner is not None:
+            runner.close()
 
     def _id(self, prefix: str) -> str:
         return f"{prefix}-{next(self._ids)}"
@@ -219,9 +253,27 @@ class Daemon:
             return self.teach
         if self.free is None:
             self.free = TeachingSession(self.world, None, task=self.scenario.name, instructor=instructor,
-                                        scenario=self.scenario.name)
+                                        scenario=self.scenario.name, keep=1)  # recorded nowhere: keep only the last
             self.free.start()
         return self.free
+
+    def _over_quota(self, instructor: str | None) -> Verdict | None:
+        """At most DEMONSTRATION_QUOTA demonstrations per instructor in any minute: every start opens a
+        record that stays in the library, so a client starting and aborting in a loop would fill the disk."""
+        starts = self._starts.get(instructor)
+        if starts is None:
+            return None
+        now = time.monotonic()
+        while starts and now - starts[0] > 60.0:
+            starts.popleft()
+        if len(starts) < DEMONSTRATION_QUOTA:
+            if not starts:
+                del self._starts[instructor]
+            return None
+        wait = 60.0 - (now - starts[0])
+        who = instructor or "an unnamed instructor"
+        return Verdict.reject(f"{who} opened {len(starts)} demonstrations in the last minute, the quota is"
+                              f" {DEMONSTRATION_QUOTA}; start the next one in {wait:.0f} s")
 
     def _not_owner(self, instructor: str | None, what: str) -> Verdict | None:
         """A refusal when a demonstration in progress belongs to someone other than `instructor`.
@@ -277,6 +329,9 @@ class Daemon:
                                       " finish or abort it first")
             if self.run is not None and not self.run.finished:
                 return Verdict.reject("the robot is running a task autonomously; stop it first")
+            refused = self._over_quota(req.instructor)
+            if refused is not None:
+                return refused
             try:
                 self._replace_world(getattr(req, "initial", None))
             except ScenarioError as exc:
@@ -287,6 +342,7 @@ class Daemon:
             teach.matcher, teach.library_policy = offers_for(self.library)
             rid = teach.start()  # the demonstration exists only once its record does (nothing half-applied)
             self.teach = teach
+            self._starts.setdefault(req.instructor, collections.deque()).append(time.monotonic())
             self.feedback("ack", rid, f"ack: start a demonstration of {task}", {"record": rid, "task": task})
             self.feedback("success", rid, f"demonstration {rid} of {task} started", {"record": rid, "task": task})
             return Verdict.accept(rid)  # type: ignore[arg-type]
@@ -315,6 +371,7 @@ class Daemon:
                                                               " from)"), {"record": rid, **summary})
             if summary["goal_reached"]:
                 self.learner.request(self.teach.task, self.teach.instructor, "demonstration", rid)
+            self._release(self.teach)
             self.teach = None
             return Verdict.accept(rid)  # type: ignore[arg-type]
         if action == "select":
@@ -337,6 +394,7 @@ class Daemon:
             self.teach.cancel()
             self.teach.abort()
             self.feedback("success", rid, f"demonstration {rid} aborted (kept, marked incomplete)", {"record": rid})
+            self._release(self.teach)
             self.teach = None
             return Verdict.accept(rid)  # type: ignore[arg-type]
         return Verdict.reject(f"demonstration action {action!r} is not available yet; valid: start, undo, finish, abort")
@@ -359,6 +417,7 @@ class Daemon:
         except ScenarioError as exc:
             return Verdict.reject(str(exc))
         ref = self._id("run")
+        self._release(self.run)  # the previous run's tree
         self.run_ref = ref
         self.paused = False
         self.run = ExecutionSession(self.world, policy, self.library, task=task, scenario=self.scenario.name,

@@ -21,6 +21,10 @@ from executive.session.poses import record_pose
 from executive.skills.run import SkillRun
 from executive.vocabulary import CALL_RE, Instruction, Step
 
+#: the most steps one selected subtask call may run before it is stopped (a call whose parameters make
+#: it repeat itself would otherwise run ~600 steps a second until someone sends stop)
+SELECT_STEP_BUDGET = 200
+
 
 @dataclass
 class CommandResult:
@@ -72,14 +76,19 @@ class _Selected:
     call: str
     seen: set = field(default_factory=set)  # (state, stack, choice) already taken: a revisit is a loop
     start: dict = field(default_factory=dict)  # the State it was selected in (task-level evidence)
+    steps: int = 0  # steps run for this call, bounded by SELECT_STEP_BUDGET
 
 
 class TeachingSession:
     """One demonstration on one world. `start()`, then `command(text)` per instruction, then `finish()`."""
 
     def __init__(self, world: World, library: Library | None, *, task: str, instructor: str | None,
-                 scenario: str, runner: Runner | None = None, meta: dict | None = None) -> None:
+                 scenario: str, runner: Runner | None = None, meta: dict | None = None,
+                 keep: int | None = None) -> None:
         self.world = world
+        #: how many steps (and undo snapshots) to keep in memory; None = all. A session outside a
+        #: demonstration records nothing, so the daemon keeps only the last (memory stays flat)
+        self.keep = keep
         self.library = library
         self.task = task
         self.instructor = instructor
@@ -113,6 +122,9 @@ class TeachingSession:
             self.library.append_step(self.record_id, step)
             record_pose(self.library, self.record_id, self.world, step.index, step.instruction)
         self.steps.append(step)
+        if self.keep is not None:
+            del self.steps[:-self.keep or len(self.steps)]
+            del self._undo[:-self.keep or len(self._undo)]
 
     def command(self, text: str) -> CommandResult:
         """One instruction as the instructor typed it (or `undo`, or a subtask call), run to its end."""
@@ -271,6 +283,11 @@ class TeachingSession:
             return CommandResult(sel.call, "failed", f"loop: {sel.call} came back to a state it was in and would"
                                  f" repeat '{choice.text}'; continue with instructions (or undo)")
         sel.seen.add(key)
+        sel.steps += 1
+        if sel.steps > SELECT_STEP_BUDGET:  # a call that never ends, whatever the loop check misses
+            self._selected = None
+            return CommandResult(sel.call, "failed", f"{sel.call} took more than {SELECT_STEP_BUDGET} steps, its"
+                                 " step budget; continue with instructions")
         instruction = parse(choice.text, self.world.scenario.lexicon())
         result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
         if result.status == "refused":
@@ -338,7 +355,8 @@ class TeachingSession:
         self._undo.pop()
         self.world.restore(done.snapshot)
         self.measures.undo += 1
-        self.steps.remove(done.step)
+        if done.step in self.steps:  # (a session that keeps only its last steps may have let it go)
+            self.steps.remove(done.step)
         return CommandResult("undo", "undone", None, done.step)
 
     def summary(self) -> dict:
