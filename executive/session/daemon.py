@@ -563,7 +563,9 @@ class Daemon:
     def _library_stalled(self, reason: str, attempt: int, waited: float) -> None:
         """A write failed transiently: hold the robot (nothing ticks while the write is pending), say why
         once, answer commands meanwhile (interrupts accepted, the rest refused), then let it retry."""
-        if threading.current_thread() is not threading.main_thread():
+        if threading.current_thread() is not threading.main_thread():  # e.g. the on-line learner's thread
+            if self._stop.is_set():
+                raise LibraryUnavailable(f"{reason}; given up because the daemon is shutting down")
             time.sleep(LIBRARY_RETRY)  # only the main thread may touch the world and the command queue
             return
         if self._stalled is None:
