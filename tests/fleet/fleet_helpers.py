@@ -33,6 +33,20 @@ class Router:
         self.endpoint = free_endpoint()
         self.proc = subprocess.Popen([sys.executable, "-m", "executive", "router", "--listen", self.endpoint, "--quiet"],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.wait_ready()
+
+    def wait_ready(self, timeout: float = 60.0) -> None:
+        """Until the router accepts TCP (a Zenoh *client* session, unlike a peer, fails at once without it)."""
+        host, port = self.endpoint.removeprefix("tcp/").rsplit(":", 1)
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if self.proc.poll() is not None:
+                raise AssertionError(f"the router exited {self.proc.returncode}: {self.proc.stderr.read()}")
+            with socket.socket() as s:
+                if s.connect_ex((host, int(port))) == 0:
+                    return
+            time.sleep(0.05)
+        raise AssertionError(f"the router did not listen on {self.endpoint} within {timeout} s")
 
     def client(self, robot: str, timeout: float = 60.0, **kw) -> LinkClient:
         c = LinkClient(robot, make_config("client", connect=self.endpoint), **kw)
