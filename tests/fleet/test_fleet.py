@@ -147,3 +147,21 @@ def test_a_killed_robot_leaves_the_list_within_a_second_and_cannot_be_pulled_fro
     assert "robot 'pr2a' is not reachable" in pull.stderr and "live robots: pr2b" in pull.stderr, pull.stderr
     with Library(fleet["lib_b"]) as library:
         assert "fetch_pick" not in library.diagram_names()
+
+
+def test_store_refuses_a_name_learned_here_and_keeps_first_origin_when_passed_on(fleet, tmp_path):
+    from executive.session import fleet as fl
+    with Library(fleet["lib_a"]) as a:
+        doc = fl.document(a, "pr2a", "subtask", "fetch")
+        before = len(a.diagram_versions("fetch"))
+        with pytest.raises(fl.FleetError, match="already has a subtask named 'fetch' \\(learned here\\)"):
+            fl.store(a, {**doc, "origin": {**doc["origin"], "robot": "elsewhere"}})
+        assert len(a.diagram_versions("fetch")) == before  # nothing half-applied
+    with Library(fleet["lib_b"]) as b:  # B pulled A's fetch: B passes it on with A's origin, via B
+        passed = fl.document(b, "pr2b", "subtask", "fetch")
+    assert passed["origin"]["robot"] == "pr2a" and passed["origin"]["via"] == ["pr2b"]
+    with Library(tmp_path / "c") as c:
+        first = fl.store(c, passed)
+        assert first["stored"] and fl.store(c, doc)["stored"] is False  # the same skill, whichever way it came
+        policy = fl.imported_policy(c)
+        assert policy is not None and policy.subtasks["fetch"].flat == ("move to A", "pick up A")
