@@ -35,6 +35,7 @@ COMMANDS: dict[str, str] = {
     "interrupt": "pause, resume or stop the robot of a running daemon",
     "watch": "print a running daemon's feedback and state as they arrive",
     "gui": "serve the teaching page: a web client of a running daemon",
+    "secure": "generate a secure deployment: users, TLS certificates, the daemon's and clients' Zenoh configs",
     "demo": "the main job: teach, learn, execute and correct a whole study on an embedded daemon",
     "replay": "step through a recorded demonstration or execution in simulation (check, pictures, HTML)",
     "correct-at": "correct an ended execution at step K after the fact, and run on from there",
