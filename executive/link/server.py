@@ -76,6 +76,13 @@ class LinkServer:
                 self._session.declare_queryable(self.keys.query(name), self._answer_callback(name, answer),
                                                 complete=True)
                 for name, answer in (queries or {}).items()]
+            # one robot, one name: two daemons under one name would split the commands and interleave seq
+            started = time.perf_counter()
+            if any(r.ok is not None for r in self._session.liveliness().get(self.keys.alive, timeout=1.0)):
+                raise LinkError(f"another daemon already serves robot {self.keys.robot!r} on this network (its"
+                                f" liveliness token {self.keys.alive} exists); stop it, or give this one another"
+                                " --robot name")
+            log.debug("alive check took %.1f ms", (time.perf_counter() - started) * 1e3)
             # last, so that a client that sees the token can already be answered
             self._token = self._session.liveliness().declare_token(self.keys.alive)
         except BaseException:

@@ -158,3 +158,24 @@ def test_only_the_runs_instructor_corrects_their_own_diagram(taught):
         events = lib.record(run.id).events
     assert after == before  # p01's diagram untouched
     assert not any(e["kind"] == "correction" and e["data"].get("instructor") == "p02" for e in events)
+
+
+def test_a_second_daemon_with_the_same_robot_name_refuses_to_start(daemon, tmp_path):
+    import subprocess
+    import sys
+    from daemon_helpers import free_endpoint
+    cmd = [sys.executable, "-m", "executive", "--library", str(tmp_path / "lib2"), "run", "hanoi",
+           "--listen", free_endpoint(), "--connect", daemon.endpoint, "--quiet"]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2 and "another daemon already serves robot 'pr2'" in out.stderr, out.stderr
+    other = subprocess.Popen([*cmd[:-1], "--robot", "pr2b", "--quiet"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)  # another name on the same network is fine
+    try:
+        c = LinkClient("pr2b", make_config("client", connect=daemon.endpoint))
+        try:
+            assert c.wait_for_daemon(60), other.stderr.read() if other.poll() is not None else "not seen"
+        finally:
+            c.close()
+    finally:
+        other.terminate()
+        other.communicate(timeout=60)
