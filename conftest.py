@@ -92,6 +92,27 @@ def dining(table_setting):
         yield w
 
 
+@pytest.fixture(scope="session")
+def browser():
+    """One headless Chromium (Debian's, driven by Playwright) for every page test of a worker.
+
+    One per session, not one per test file: Playwright's sync API runs an event loop in the
+    thread, so a second `sync_playwright()` beside a live one fails.
+    """
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parent / "tests" / "gui"))
+    from gui_helpers import ARTEFACTS, ensure_chromium  # installs chromium when missing, or says what to install
+    from playwright.sync_api import sync_playwright
+
+    executable = ensure_chromium()
+    ARTEFACTS.mkdir(exist_ok=True)
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=executable, args=["--no-sandbox"])
+        yield b
+        b.close()
+
+
 @pytest.fixture
 def library(tmp_path):
     """A library directory that does not exist yet (the commands create it)."""

@@ -116,7 +116,10 @@ def test_pause_halts_a_running_put_resume_finishes_stop_ends(tmp_path):
         assert latencies[0] < 1.0  # generous; bench/link.py reports the figure
         frozen = paused["state"]
         assert frozen["blue disk"] == "right gripper"
-        # while paused the halted put neither progresses nor completes
+        # while paused the halted put neither progresses nor completes (what it said before is drained)
+        drained_by = time.time() + 0.2
+        while get(fb, drained_by - time.time()) is not None:
+            pass
         quiet_until, while_paused = time.time() + 0.5, []
         while (msg := get(fb, quiet_until - time.time())) is not None:
             while_paused.append(msg)

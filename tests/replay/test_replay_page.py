@@ -17,7 +17,6 @@ from replay_helpers import executive
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
-CHROMIUM = "/usr/bin/chromium"
 
 
 def shown(state: dict) -> dict:
@@ -46,55 +45,51 @@ def page_dir(tmp_path_factory):
     return out, run, doc
 
 
-def test_the_page_steps_forward_and_back(page_dir):
-    from playwright.sync_api import sync_playwright
-
+def test_the_page_steps_forward_and_back(page_dir, browser):
     out, run, doc = page_dir
     n = len(run["steps"])
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
-        try:
-            page = browser.new_page()
-            errors = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto((out / "index.html").as_uri())
-            assert "exec-000001" in page.text_content("#title") and "risotto" in page.text_content("#title")
-            assert page.text_content("#where") == f"step 1 of {n}"
-            assert run["steps"][0]["instruction"] in page.text_content("#step")
+    page = browser.new_page()
+    try:
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto((out / "index.html").as_uri())
+        assert "exec-000001" in page.text_content("#title") and "risotto" in page.text_content("#title")
+        assert page.text_content("#where") == f"step 1 of {n}"
+        assert run["steps"][0]["instruction"] in page.text_content("#step")
 
-            def state_table() -> dict:
-                rows = page.query_selector_all("#state tbody tr")
-                return {r.query_selector_all("td")[0].text_content(): r.query_selector_all("td")[1].text_content()
-                        for r in rows}
+        def state_table() -> dict:
+            rows = page.query_selector_all("#state tbody tr")
+            return {r.query_selector_all("td")[0].text_content(): r.query_selector_all("td")[1].text_content()
+                    for r in rows}
 
-            assert state_table() == shown(doc["frames"][0]["state"])
-            for _ in range(3):
-                page.click("#next")
-            assert page.text_content("#where") == f"step 4 of {n}"
-            assert run["steps"][3]["instruction"] in page.text_content("#step")
-            assert state_table() == shown(doc["frames"][3]["state"])
-            assert page.query_selector_all("#state tr.changed"), "what the last step changed is highlighted"
-            page.click("#prev")
-            assert page.text_content("#where") == f"step 3 of {n}"
-            page.keyboard.press("ArrowRight")
-            page.keyboard.press("ArrowRight")
-            assert page.text_content("#where") == f"step 5 of {n}"
-            page.click("#last")
-            assert page.text_content("#where") == f"end (after step {n})"
-            assert "the end" in page.text_content("#step")
-            assert state_table() == shown(doc["frames"][-1]["state"])
-            # the pictures shown are this frame's and they loaded
-            for view in ("camera", "top"):
-                src = page.get_attribute(f"#{view}", "src")
-                assert src == doc["frames"][-1]["pictures"][view]
-                assert page.evaluate(f"document.getElementById('{view}').naturalWidth") == 200
-            assert "restored world = recorded State" in page.text_content("#check")
-            page.keyboard.press("Home")
-            assert page.text_content("#where") == f"step 1 of {n}"
-            assert page.text_content("#cmd") == 'executive correct-at exec-000001 1 "INSTRUCTION"'
-            # a link to one step opens there
-            page.goto((out / "index.html").as_uri() + "#40")
-            assert page.text_content("#where") == f"step 40 of {n}"
-            assert errors == []
-        finally:
-            browser.close()
+        assert state_table() == shown(doc["frames"][0]["state"])
+        for _ in range(3):
+            page.click("#next")
+        assert page.text_content("#where") == f"step 4 of {n}"
+        assert run["steps"][3]["instruction"] in page.text_content("#step")
+        assert state_table() == shown(doc["frames"][3]["state"])
+        assert page.query_selector_all("#state tr.changed"), "what the last step changed is highlighted"
+        page.click("#prev")
+        assert page.text_content("#where") == f"step 3 of {n}"
+        page.keyboard.press("ArrowRight")
+        page.keyboard.press("ArrowRight")
+        assert page.text_content("#where") == f"step 5 of {n}"
+        page.click("#last")
+        assert page.text_content("#where") == f"end (after step {n})"
+        assert "the end" in page.text_content("#step")
+        assert state_table() == shown(doc["frames"][-1]["state"])
+        # the pictures shown are this frame's and they loaded
+        for view in ("camera", "top"):
+            src = page.get_attribute(f"#{view}", "src")
+            assert src == doc["frames"][-1]["pictures"][view]
+            assert page.evaluate(f"document.getElementById('{view}').naturalWidth") == 200
+        assert "restored world = recorded State" in page.text_content("#check")
+        page.keyboard.press("Home")
+        assert page.text_content("#where") == f"step 1 of {n}"
+        assert page.text_content("#cmd") == 'executive correct-at exec-000001 1 "INSTRUCTION"'
+        # a link to one step opens there
+        page.goto((out / "index.html").as_uri() + "#40")
+        assert page.text_content("#where") == f"step 40 of {n}"
+        assert errors == []
+    finally:
+        page.close()
