@@ -288,7 +288,12 @@ class TeachingSession:
             self._selected = None
             return CommandResult(sel.call, "failed", f"{sel.call} took more than {SELECT_STEP_BUDGET} steps, its"
                                  " step budget; continue with instructions")
-        instruction = parse(choice.text, self.world.scenario.lexicon())
+        try:
+            instruction = parse(choice.text, self.world.scenario.lexicon())
+        except LanguageError as exc:  # learned elsewhere, its step makes no sense here (`pick up refrigerator`)
+            self._selected = None
+            return CommandResult(sel.call, "failed", f"{sel.call}: its next step '{choice.text}' cannot be done"
+                                 f" here: {exc}")
         result = self._start(instruction, state, time.time(), self.world.sim_time, "subtask", sel.call)
         if result.status == "refused":
             self._selected = None

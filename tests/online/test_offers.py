@@ -52,3 +52,4 @@ def test_offers_start_at_the_first_matching_instruction_with_unbound_parameters(
         assert control(c, "abort")["ok"]
     finally:
         d.close()
+
