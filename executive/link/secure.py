@@ -26,7 +26,7 @@ from executive.link.keys import DEFAULT_ROBOT, check_instructor, check_robot
 #: what anybody with an account may watch: the daemon's publications and presence
 WATCH_KEYS = ("feedback", "state", "camera", "alive")
 #: read-only queries the teaching page asks (view, vocabulary, choices, library listing)
-PAGE_QUERIES = ("view", "vocabulary", "choices", "library")
+PAGE_QUERIES = ("view", "vocabulary", "choices", "library", "library/**", "status")  # last two: the fleet (read-only)
 CERT_DAYS = 825
 
 
