@@ -7,6 +7,7 @@ Rows:
   the page's log (WebSocket -> page server -> Zenoh -> daemon -> feedback -> server -> page);
 - raw Zenoh client instruction -> ack: LinkClient in this process, same daemon, same instructions,
   interleaved with the page's;
+- a plain WebSocket client of the page server (no browser) -> ack: what the server's hop costs alone;
 - camera frame age: from the daemon's render (the frame's attachment) to the image shown by the page
   (onload) and to a raw Zenoh subscriber, while the robot moves at 1x real time;
 - camera cost: the daemon's render + PNG time per frame, and the same motion script's wall time with
@@ -39,6 +40,9 @@ from executive.link import LinkClient, make_config  # noqa: E402
 
 CHROMIUM = "/usr/bin/chromium"
 PAIR = ("move to left peg", "move to right peg")
+#: s of quiet before each timed instruction, for both clients alike: a person clicks when the last step's
+#: state, camera frame and log lines have arrived, not in the same millisecond
+SETTLE = 0.25
 
 
 def free_port() -> int:
@@ -125,10 +129,49 @@ def latency(n: int, browser) -> tuple[list[float], list[float]]:
         page.fill("#instructor", "bench")
         raw = []
         for i in range(n):  # interleaved: the same daemon state, load and instructions for both
+            time.sleep(SETTLE)
             page_send(page, PAIR[i % 2])
+            time.sleep(SETTLE)
             raw.append(robot.instruct("move to middle peg"))  # another text: the page waits on its own
         shown = [t / 1e3 for t in page.evaluate("executivePage.ackTimes")]
         return shown, raw
+    finally:
+        robot.close()
+
+
+def ws_client(n: int) -> list[float]:
+    """A plain WebSocket client of the page server (no browser): what the server's hop costs alone."""
+    import asyncio
+
+    import websockets
+
+    lib = tempfile.mkdtemp(prefix="bench-gui-")
+    robot = Robot(lib, speed=0.0)
+
+    async def run() -> list[float]:
+        out = []
+        async with websockets.connect(robot.url.replace("http", "ws") + "ws", max_size=None) as ws:
+            for i in range(n):
+                await asyncio.sleep(SETTLE)
+                t0, acks, ref = time.perf_counter(), {}, None
+                await ws.send(json.dumps({"op": "send", "kind": "instruction", "rid": i,
+                                          "body": {"text": PAIR[i % 2], "instructor": "bench"}}))
+                while True:
+                    raw = await ws.recv()
+                    if isinstance(raw, bytes):
+                        continue
+                    m = json.loads(raw)
+                    if m["type"] == "feedback" and m["msg"]["kind"] == "ack":
+                        acks[m["msg"]["ref"]] = time.perf_counter() - t0
+                    elif m["type"] == "reply" and m["rid"] == i:
+                        ref = m["reply"]["id"]
+                    if m["type"] == "feedback" and m["msg"]["kind"] == "success" and m["msg"]["ref"] == ref:
+                        out.append(acks[ref])
+                        break
+        return out
+
+    try:
+        return asyncio.run(run())
     finally:
         robot.close()
 
@@ -188,10 +231,12 @@ def main() -> None:
             ages, raw_ages, render = frame_ages(args.seconds, browser)
         finally:
             browser.close()
+    via_server = ws_client(args.n)  # outside Playwright's event loop
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (other work on the machine shows in p99)")
     print(f"{'row':<44} {'median':>8} {'p99':>8} {'max':>8} {'n':>5}   (ms)")
     print(f"{'page click -> ack shown (Chromium)':<44} {stats(shown)}")
     print(f"{'raw Zenoh client instruction -> ack':<44} {stats(raw)}")
+    print(f"{'WebSocket client via the page server -> ack':<44} {stats(via_server)}   (the server's hop, no browser)")
     ratio = np.median(shown) / np.median(raw)
     print(f"{'  page / raw (median)':<44} {ratio:8.2f}   target <= 3  {'ok' if ratio <= 3 else 'MISSED'}")
     print(f"{'camera frame age, shown in the page':<44} {stats(ages)}   target <= 500 ms "

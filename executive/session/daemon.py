@@ -103,6 +103,7 @@ class Daemon:
         self.camera_enabled = camera
         self.renderer = CameraProcess(scenario, self._on_frame) if camera else None
         self._frame_due = True
+        self._frame_seen: tuple | None = None
         self._last_frame = 0.0
         #: (seconds to render + encode) per published frame, for bench/gui.py via the view query
         self.frame_times: list[float] = []
@@ -197,9 +198,13 @@ class Daemon:
         return session.running if session is not None else None
 
     def publish_state(self) -> None:
-        self.link.publish_state(perceive(self.world).to_dict(), self.mode, self.running_text())
+        state = perceive(self.world).to_dict()
+        self.link.publish_state(state, self.mode, self.running_text())
         self._last_state = time.perf_counter()
-        self._frame_due = True
+        seen = (id(self.world), tuple(sorted(state.items(), key=lambda kv: kv[0])))
+        if seen != self._frame_seen:  # the world looks different (a step ended, undo, a fresh world):
+            self._frame_seen = seen   # a frame; a mere mode change (a command's verdict) renders nothing
+            self._frame_due = True
 
     def publish_frame(self) -> None:
         """Post the world's poses to the camera process (l3d/<robot>/camera follows from its reader thread);
@@ -710,7 +715,7 @@ class Daemon:
                 self.publish_state()
             if self.camera_enabled:
                 since = time.perf_counter() - self._last_frame
-                if self._frame_due and since >= (CAMERA_MIN_GAP if not moved else CAMERA_PERIOD) \
+                if moved and since >= CAMERA_PERIOD or self._frame_due and since >= CAMERA_MIN_GAP \
                         or since >= CAMERA_IDLE_PERIOD:
                     self.publish_frame()
 
