@@ -11,6 +11,7 @@ who write scenarios are robotics engineers editing a text file, not Python progr
 from __future__ import annotations
 
 import json
+import math
 import os
 import tomllib
 from importlib import resources
@@ -54,8 +55,35 @@ class ScenarioError(ValueError):
     """A scenario file that cannot be used; the message names the file, the field and the reason."""
 
 
+#: the largest magnitude any number in a scenario may have (metres, kilograms, seconds, counts)
+NUMBER_LIMIT = 1e6
+
+
+def _numbers(value: object, where: str = "") -> None:
+    """Refuse NaN, infinities and absurd magnitudes anywhere in the raw data, naming the field."""
+    if isinstance(value, bool):
+        return
+    if isinstance(value, (int, float)):
+        if not math.isfinite(value) or abs(value) > NUMBER_LIMIT:
+            raise ValueError(f"{where or 'a number'} is {value!r}: numbers must be finite and within "
+                             f"±{NUMBER_LIMIT:g}")
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            _numbers(v, f"{where}.{k}" if where else str(k))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _numbers(v, f"{where}[{i}]")
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _finite(cls, data: object) -> object:
+        if isinstance(data, dict):
+            _numbers(data)
+        return data
 
 
 class _Shaped(_Strict):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from executive.commands.common import emit, open_library
+from executive.commands.terminal import say
 from executive.errors import InputError
 
 
@@ -66,10 +67,10 @@ def run(args) -> int:
                 extra = f"  outcome {info.summary.get('outcome', '?')}"
             elif info.kind == "diagram":
                 extra = f"  version {info.summary.get('version')}"
-            print(f"{info.id:<24} {info.kind:<13} {info.task:<14} {info.instructor or '-':<10} "
+            say(f"{info.id:<24} {info.kind:<13} {info.task:<14} {info.instructor or '-':<10} "
                   f"{info.steps:>4} steps  {state}{extra}")
     if not infos and not args.json:
-        print("the library is empty" + (f" for task {args.task}" if args.task else ""))
+        say("the library is empty" + (f" for task {args.task}" if args.task else ""))
     return 0
 
 
@@ -89,13 +90,13 @@ def stats(args, task: str) -> int:
         for r in rows:
             emit(r.to_json())
         return 0
-    print(f"{task}: {len(demos)} demonstrations, {sum(len(d['steps']) for d in demos)} steps")
-    print("length  instances  series  recurring  most frequent")
+    say(f"{task}: {len(demos)} demonstrations, {sum(len(d['steps']) for d in demos)} steps")
+    say("length  instances  series  recurring  most frequent")
     width = max((r.instances for r in rows), default=1) or 1
     for r in rows:
         j = r.to_json()
         bar = "#" * max(0, round(30 * r.instances / width))
-        print(f"{j['length']:>6}  {j['instances']:>9}  {j['series']:>6}  {j['recurring']:>9}  {j.get('top_pattern') or '-'}  {bar}")
+        say(f"{j['length']:>6}  {j['instances']:>9}  {j['series']:>6}  {j['recurring']:>9}  {j.get('top_pattern') or '-'}  {bar}")
     return 0
 
 
@@ -130,7 +131,7 @@ def rename(args, old: str, new: str) -> int:
             raise InputError(f"no subtask named '{old}'; known subtasks: {known}")
     finally:
         library.close()
-    print(f"renamed {old} to {new}" + (f" in {', '.join(sorted(set(touched)))}" if touched else ""))
+    say(f"renamed {old} to {new}" + (f" in {', '.join(sorted(set(touched)))}" if touched else ""))
     return 0
 
 
@@ -155,5 +156,5 @@ def withdraw(args, cid: str) -> int:
     if args.json:
         emit({"id": found.id, "task": found.task, "text": found.text, "withdrawn": True, "version": version})
     else:
-        print(f"withdrew {found.id} ({found.text!r}, {found.task}){relearned}")
+        say(f"withdrew {found.id} ({found.text!r}, {found.task}){relearned}")
     return 0

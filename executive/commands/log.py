@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from executive.commands.common import open_library
+from executive.commands.terminal import say
 from executive.errors import InputError
 
 
@@ -28,10 +29,10 @@ def run(args) -> int:
     finally:
         library.close()
     if args.json:
-        print(record.model_dump_json())
+        say(record.model_dump_json())
         return 0
     info = record.info
-    print(f"{info.id}: {info.kind} of {info.task} by {info.instructor or '-'} on {info.scenario}; "
+    say(f"{info.id}: {info.kind} of {info.task} by {info.instructor or '-'} on {info.scenario}; "
           f"{'complete' if info.complete else 'INCOMPLETE'}; {info.steps} steps, {info.bad} bad, {info.undo} undo")
     events = sorted(record.events, key=lambda e: e["seq"])
     ei = 0
@@ -42,13 +43,13 @@ def run(args) -> int:
         parent = f" (in {step.parent})" if step.parent else ""
         reason = f" — {step.reason}" if step.reason else ""
         retries = f" [{step.retries} retries]" if step.retries else ""
-        print(f"  {i + 1:3d}. [{step.chosen_by}] {step.instruction}{parent}: {step.result}{retries}{reason}")
+        say(f"  {i + 1:3d}. [{step.chosen_by}] {step.instruction}{parent}: {step.result}{retries}{reason}")
         if args.states:
-            print("       before: " + json.dumps(step.state_before, sort_keys=True))
+            say("       before: " + json.dumps(step.state_before, sort_keys=True))
     for e in events[ei:]:
         _event(e)
     if info.summary:
-        print("  summary: " + json.dumps({k: v for k, v in info.summary.items() if k != "steps"}, sort_keys=True))
+        say("  summary: " + json.dumps({k: v for k, v in info.summary.items() if k != "steps"}, sort_keys=True))
     return 0
 
 
@@ -57,12 +58,12 @@ def _event(e: dict) -> None:
     if e["kind"] == "pose":
         return  # poses for `executive replay` (docs/replay.md), not for reading
     if e["kind"] == "help":
-        print(f"       ? help: {data.get('reason')} {', '.join(data.get('options') or [])}")
+        say(f"       ? help: {data.get('reason')} {', '.join(data.get('options') or [])}")
     elif e["kind"] == "correction":
         what = f"replaces '{data['replaces']}'" if data.get("replaces") else "answers help"
-        print(f"       ! correction by {data.get('instructor')}: {data.get('text')} ({what})")
+        say(f"       ! correction by {data.get('instructor')}: {data.get('text')} ({what})")
     else:
-        print(f"       · {e['kind']} {json.dumps(data, sort_keys=True)}")
+        say(f"       · {e['kind']} {json.dumps(data, sort_keys=True)}")
 
 
 def _diagram(library, args) -> int:
@@ -77,14 +78,14 @@ def _diagram(library, args) -> int:
             found = library.load_diagram(name, version=v["version"])
             assert found is not None
             if args.json:
-                print(json.dumps({"id": args.id, "kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
+                say(json.dumps({"id": args.id, "kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
                 return 0
             when = datetime.datetime.fromtimestamp(v["created"]).strftime("%Y-%m-%d %H:%M:%S")
             who = f"instructor {v['instructor']}'s own" if v["instructor"] else "shared"
-            print(f"{args.id}: {v['kind']} diagram {name} version {v['version']} ({who}), saved {when}")
+            say(f"{args.id}: {v['kind']} diagram {name} version {v['version']} ({who}), saved {when}")
             for key, value in sorted((v.get("meta") or {}).items()):
-                print(f"  {key}: {value}")
-            print(f"  structure and tables: executive show {name} --version {v['version']}"
+                say(f"  {key}: {value}")
+            say(f"  structure and tables: executive show {name} --version {v['version']}"
                   + (f" --instructor {v['instructor']}" if v["instructor"] else ""))
             return 0
     known = [diagram_id(n, v["version"]) for n in library.diagram_names() for v in library.diagram_versions(n)]

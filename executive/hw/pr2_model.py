@@ -11,9 +11,10 @@ elbow/wrist flex bends it). The root link is the base (moved kinematically, no p
 
 from __future__ import annotations
 
-import hashlib
+import atexit
 import math
 import os
+import shutil
 import tempfile
 from dataclasses import dataclass
 
@@ -220,18 +221,22 @@ def urdf_text() -> str:
     return "\n".join(parts)
 
 
-def urdf_path() -> str:
-    """A file holding `urdf_text()`, written once per content (PyBullet loads only from files).
+_WRITTEN: dict[str, str] = {}
 
-    Named by content hash in the temp dir and written atomically, so concurrent processes and
-    model edits never see a half-written or stale file.
+
+def urdf_path() -> str:
+    """A file holding `urdf_text()` (PyBullet loads only from files), private to this process.
+
+    Written once per process into a fresh directory only this user can read (`mkdtemp`, mode
+    0700) and removed at exit: a file someone planted at a predictable temp path is never loaded.
     """
     text = urdf_text()
-    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
-    path = os.path.join(tempfile.gettempdir(), f"executive_pr2_{digest}.urdf")
-    if not os.path.exists(path):
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".urdf.part")
-        with os.fdopen(fd, "w") as f:
+    path = _WRITTEN.get(text)
+    if path is None or not os.path.exists(path):
+        directory = tempfile.mkdtemp(prefix="executive-pr2-")
+        atexit.register(shutil.rmtree, directory, ignore_errors=True)
+        path = os.path.join(directory, "pr2.urdf")
+        with open(path, "w") as f:
             f.write(text)
-        os.replace(tmp, path)
+        _WRITTEN[text] = path
     return path
