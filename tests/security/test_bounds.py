@@ -162,8 +162,9 @@ def warm_up_every_path(client, library) -> None:
         for text in ("move to blue disk", "pick up blue disk", "move to right peg", "put blue disk on right peg"):
             instruct(client, text, who)
         assert client.demonstration("finish", "hanoi", who, timeout=60)["ok"]
-    subprocess.run([sys.executable, "-m", "executive", "--library", str(library), "learn", "hanoi"],
-                   check=True, capture_output=True, text=True, timeout=600)  # as the daemon may do on its own
+    # the warm-up demonstrations stop short of the goal (so they are marked failed): learn them anyway
+    subprocess.run([sys.executable, "-m", "executive", "--library", str(library), "learn", "hanoi", "--include-failed"],
+                   check=True, capture_output=True, text=True, timeout=600)
     v = client.execute("hanoi", timeout=30)
     if v["ok"]:
         client.wait_feedback(lambda m: m.get("ref") == v["id"] and m["kind"] in ("help", "done"), 120)
