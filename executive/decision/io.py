@@ -71,13 +71,14 @@ def arguments(obj: dict) -> dict[str, Any]:
         decision_counts=np.array(dec["counts"], dtype=float).reshape(dshape), prior=obj["prior"])
 
 
-def loads(text: str) -> dict:
+def loads(text: str, what: str = "influence diagram") -> dict:
+    """Parse a stored document, with an error that says which kind of document was malformed."""
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as e:
-        raise ValueError(f"influence diagram JSON is malformed: {e}") from None
+        raise ValueError(f"{what} JSON is malformed: {e}") from None
     if not isinstance(obj, dict):
-        raise ValueError(f"influence diagram JSON must be an object, got {type(obj).__name__}")
+        raise ValueError(f"{what} JSON must be an object, got {type(obj).__name__}")
     return obj
 
 

@@ -9,29 +9,18 @@ the policy's constructor arguments, so this module needs no policy class (hierar
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from executive.vocabulary import canonical_json
 
 from .diagram import InfluenceDiagram
+from .io import loads
 from .subtask import Subtask
 
 FORMAT = "executive.hierarchical-policy"
 PART_FORMAT = "executive.policy-part"
 VERSION = 1
-
-
-def loads(text: str, what: str) -> dict:
-    """Parse a document, with an error that says which document was malformed."""
-    try:
-        obj = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"{what} JSON is malformed: {e}") from None
-    if not isinstance(obj, dict):
-        raise ValueError(f"{what} JSON must be an object, got {type(obj).__name__}")
-    return obj
 
 
 def bundle(task: str, instructor: str | None, hidden: Sequence[str], whole: Sequence[str],

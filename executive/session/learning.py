@@ -150,6 +150,13 @@ def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None
         previous = load_policy(library, task)
     except NothingToLearn:
         return
+    keep_names_from(policy, previous)
+
+
+def keep_names_from(policy: HierarchicalPolicy, previous) -> None:
+    """`_keep_names` from a policy read beforehand (the on-line learner's worker has no library)."""
+    if not isinstance(previous, HierarchicalPolicy):
+        return
     names = {tuple(st.flat): name for name, st in previous.subtasks.items()}
     for name, st in list(policy.subtasks.items()):
         old = names.get(tuple(st.flat))

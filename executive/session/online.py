@@ -18,7 +18,6 @@ runs coalesce into one more job with the newest data, so a burst costs at most t
 from __future__ import annotations
 
 import logging
-import threading
 import time
 from collections import OrderedDict
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -65,22 +64,11 @@ class Learned:
     used: frozenset[str] = frozenset()
 
 
-def _keep_names(policy: HierarchicalPolicy, previous) -> None:
-    """As learning._keep_names, from a policy read beforehand (the worker has no library)."""
-    if not isinstance(previous, HierarchicalPolicy):
-        return
-    names = {tuple(st.flat): name for name, st in previous.subtasks.items()}
-    for name, st in list(policy.subtasks.items()):
-        old = names.get(tuple(st.flat))
-        if old and old != name and old not in policy.subtasks:
-            policy.rename(name, old)
-
-
 def learn_job(job: _Job) -> Learned:
     """The worker's part: no world, no database. Mirrors learning.learn_task for one instructor."""
     req = job.request
     policy = learn_policy(job.demos, task=req.task, library_subtasks=job.reuse)
-    _keep_names(policy, job.previous)
+    learning.keep_names_from(policy, job.previous)
     applied = learning._replay(policy, job.fixes)
     meta = {"format": "hierarchical", "demonstrations": len(job.demos), "corrections": applied,
             "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden), "source": f"online {req.trigger}",
@@ -89,7 +77,7 @@ def learn_job(job: _Job) -> Learned:
     own = None
     if req.instructor and any(d["instructor"] == req.instructor for d in job.demos):
         mine = learn_policy(job.demos, task=req.task, library_subtasks=job.reuse, instructor=req.instructor)
-        _keep_names(mine, job.previous)
+        learning.keep_names_from(mine, job.previous)
         learning._replay(mine, [f for f in job.fixes if f.get("instructor") == req.instructor])
         own = mine.to_json()
     return Learned(req, policy.to_json(), meta, parts, own, applied, job.used)
