@@ -98,6 +98,7 @@ class World:
         #: each domain's typed process state by domain name (snapshots deep-copy it)
         self.domain_states: dict[str, object] = {}
         self.settle(120)
+        self._forget_contacts()
         self.sim_time = 0.0
         for d in self.domains:
             state = d.state(self)
@@ -459,6 +460,32 @@ class World:
         self.domain_states = {k: domains.copy_state(v) for k, v in snap.domain_states.items()}
         for d in self.domains:
             d.restored(self)
+        self._forget_contacts()
+
+    def _forget_contacts(self) -> None:
+        """Drop what the physics engine remembers of past contacts, keeping every pose.
+
+        Bullet keeps contact manifolds, and the impulses accumulated in them warm-start the next
+        settle, so a world restored to a snapshot used to settle a placed object up to ~1 mm away
+        from where a freshly built world puts it (a daemon reusing one world recorded poses a replay
+        could not reproduce). Moving the objects apart for one step empties the manifolds; both a
+        new world and a restored one then start from the same physics state: the same poses give
+        the same settle, whatever happened before.
+        """
+        poses = {ob.body: p.getBasePositionAndOrientation(ob.body, physicsClientId=self.client)
+                 for ob in self.objects.values()}
+        robot = self.robot.body
+        q = [p.getJointState(robot, j, physicsClientId=self.client)[0]
+             for j in range(p.getNumJoints(robot, physicsClientId=self.client))]
+        for i, body in enumerate(poses):
+            p.resetBasePositionAndOrientation(body, [50.0 + 5.0 * i, 50.0, 50.0], [0, 0, 0, 1],
+                                              physicsClientId=self.client)
+        p.stepSimulation(physicsClientId=self.client)
+        for body, (pos, orn) in poses.items():
+            p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=self.client)
+            p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        for j, qj in enumerate(q):  # the one step must not move the robot either
+            p.resetJointState(robot, j, qj, physicsClientId=self.client)
 
     def poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
         """Every movable object's pose (for tests and physical-truth checks)."""
