@@ -173,6 +173,26 @@ class FamilyScorer:
             self._cache[key] = s
         return s
 
+    def _side_by_side(self, child: int, inv: np.ndarray, nq: np.ndarray, cands: np.ndarray) -> np.ndarray:
+        """Log-likelihood of child | (groups `inv[t]` refined by candidate `cands[t]`) for every t,
+        all counted in one bincount: each family's configurations get their own span of codes.
+        `inv` is one row per family (or one row shared by all); `nq[t]` is row t's group count."""
+        r = self._sizes[child]
+        k, n = len(cands), inv.shape[1]
+        sz = self._size_arr[cands]
+        spans = nq * sz
+        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
+        codes = (inv * sz[:, None] + self._colmat[cands] + offsets[:, None]).ravel()
+        w = np.broadcast_to(self.w, (k, n)).ravel()
+        total = int(spans.sum())
+        nj = np.bincount(codes, weights=w, minlength=total)
+        fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (k, n)).ravel(), weights=w,
+                          minlength=total * r)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
+            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
+        return np.add.reduceat(tf, offsets * r) - np.add.reduceat(tj, offsets)
+
     def extension_scores(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> np.ndarray:
         """Scores of child | parents ∪ {c} for every candidate c (none of them in parents), with
         the families not yet cached scored at once (BIC): one bincount over every candidate's
@@ -185,28 +205,14 @@ class FamilyScorer:
             cs = [candidates[k] for k in todo]
             inv, nq = self.groups(base)
             r = self._sizes[child]
-            n = len(inv)
             idx = np.array(cs, dtype=np.int64)
-            sz = self._size_arr[idx]
-            spans = nq * sz
-            offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
-            codes = (inv[None, :] * sz[:, None] + self._colmat[idx] + offsets[:, None]).ravel()
-            w = np.broadcast_to(self.w, (len(cs), n)).ravel()
-            total = int(spans.sum())
-            nj = np.bincount(codes, weights=w, minlength=total)
-            fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (len(cs), n)).ravel(), weights=w,
-                              minlength=total * r)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                tj = np.where(nj > 0, nj * np.log(nj), 0.0)
-                tf = np.where(fam > 0, fam * np.log(fam), 0.0)
-            lj = np.add.reduceat(tj, offsets)
-            lf = np.add.reduceat(tf, offsets * r)
+            ll = self._side_by_side(child, inv[None, :], np.full(len(cs), nq), idx)
             q0 = 1.0
             for p in base:
                 q0 *= self._sizes[p]
             for t, k in enumerate(todo):
                 q = q0 * self._sizes[cs[t]]
-                self._cache[keys[k]] = float(lf[t] - lj[t]) - 0.5 * self._logn * (r - 1) * q
+                self._cache[keys[k]] = float(ll[t]) - 0.5 * self._logn * (r - 1) * q
         return np.array([self(child, key[1]) if key not in self._cache else self._cache[key] for key in keys])
 
     def prefill(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> None:
@@ -232,22 +238,8 @@ class FamilyScorer:
         nq = np.array([g[1] for g in groups], dtype=np.int64)
         pk = np.array([k for k, _ in pairs], dtype=np.int64)
         pc = np.array([c for _, c in pairs], dtype=np.int64)
-        sz = self._size_arr[pc]
-        spans = nq[pk] * sz
-        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
-        n = inv.shape[1]
         r = self._sizes[child]
-        codes = (inv[pk] * sz[:, None] + self._colmat[pc] + offsets[:, None]).ravel()
-        w = np.broadcast_to(self.w, (len(pairs), n)).ravel()
-        total = int(spans.sum())
-        nj = np.bincount(codes, weights=w, minlength=total)
-        fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (len(pairs), n)).ravel(), weights=w,
-                          minlength=total * r)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
-            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
-        lj = np.add.reduceat(tj, offsets)
-        lf = np.add.reduceat(tf, offsets * r)
+        ll = self._side_by_side(child, inv[pk], nq[pk], pc)
         q0 = np.ones(len(prefixes))
         for k, ps in enumerate(prefixes):
             for p in ps:
@@ -255,5 +247,5 @@ class FamilyScorer:
         pen = 0.5 * self._logn * (r - 1)
         for t, (k, c) in enumerate(pairs):
             self._cache[(child, tuple(sorted(prefixes[k] + (c,))))] = \
-                float(lf[t] - lj[t]) - pen * float(q0[k]) * self._sizes[c]
+                float(ll[t]) - pen * float(q0[k]) * self._sizes[c]
 
