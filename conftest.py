@@ -113,6 +113,26 @@ def browser():
         b.close()
 
 
+@pytest.fixture(scope="session")
+def taught(tmp_path_factory):
+    """A library taught the 20 Hanoi study demonstrations of section 6.1.4 through `executive
+    demonstrate` and learned with `executive learn` (hanoi + fetch_put); shared, so copy it before
+    changing it."""
+    import subprocess
+    import sys
+
+    from executive.session.hanoi_codes import study_script_lines
+
+    lib = tmp_path_factory.mktemp("taught") / "lib"
+    script = lib.parent / "study.jsonl"
+    script.write_text("\n".join(study_script_lines()) + "\n")
+    for args in (["demonstrate", "hanoi", "--script", str(script)], ["learn", "hanoi"]):
+        proc = subprocess.run([sys.executable, "-m", "executive", "--library", str(lib), *args],
+                              capture_output=True, text=True, timeout=600)
+        assert proc.returncode == 0, f"{args}: exit {proc.returncode}: {proc.stderr}"
+    return lib
+
+
 @pytest.fixture
 def library(tmp_path):
     """A library directory that does not exist yet (the commands create it)."""

@@ -13,7 +13,7 @@ from executive.memory import Library
 from studies.hanoi import ALL_CODES, code_from_state, study_demonstrations
 from studies.hanoi_instructions import initial_for
 
-from conftest import executive
+from online_helpers import executive
 from daemon_helpers import DaemonProcess, control
 
 pytestmark = [pytest.mark.daemon, pytest.mark.slow]

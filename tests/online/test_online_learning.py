@@ -12,7 +12,7 @@ from executive.session.demo import Instructor
 from studies.hanoi import ALL_CODES, code_from_state, study_demonstrations
 from studies.hanoi_instructions import initial_for, study_script_lines
 
-from daemon_helpers import DaemonProcess, control, instruct
+from daemon_helpers import DaemonProcess
 
 pytestmark = [pytest.mark.daemon, pytest.mark.slow]
 
