@@ -97,19 +97,19 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     states = [st for st, _, _ in parsed]
     chosen = features is not None
     if features is None:
-        names: set[str] = set()
-        for state in states:
-            names.update(state)
+        names: set[str] = set().union(*states)
         features = sorted(names)
     features = tuple(features)
     if len(set(features)) != len(features):
         raise ValueError("features must be distinct")
-    X = np.full((len(parsed), len(features) + 1), -1, dtype=np.int64)
+    opts = [o for _, o, _ in parsed]
+    columns, inv = _distinct_columns(states, opts, features)
+    if inv is not None:
+        opts = [o for _, o in inv[1]]
+        inv = inv[0]
+    n = len(opts)
+    X = np.full((n, len(features) + 1), -1, dtype=np.int64)
     domains = []
-    try:  # every state has every feature (the usual case): all columns in one C-level pass
-        columns = list(zip(*map(operator.itemgetter(*features), states))) if len(features) > 1 else None
-    except KeyError:
-        columns = None
     for i, f in enumerate(features):
         col = list(columns[i]) if columns is not None else list(map(operator.methodcaller("get", f), states))
         kinds = set(map(type, col))
@@ -134,8 +134,45 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
         X = X[:, keep]
         features = tuple(features[i] for i in keep[:-1])
         domains = [domains[i] for i in keep[:-1]]
-    options = tuple(sorted({o for _, o, _ in parsed}))
+    options = tuple(sorted(set(opts)))
     opt_index = {o: j for j, o in enumerate(options)}
-    X[:, -1] = [opt_index[o] for _, o, _ in parsed]
+    X[:, -1] = [opt_index[o] for o in opts]
+    if inv is not None:
+        X = X[inv]
     w = np.fromiter((wt for _, _, wt in parsed), dtype=float, count=len(parsed))
     return Encoded(features, tuple(domains), options, X, w)
+
+
+def _distinct_columns(states: Sequence[Mapping[str, Any]], opts: Sequence[str], features: Sequence[str]):
+    """(columns, None) of every row, or (columns, (inverse, distinct rows)) of the distinct
+    (state, option) rows only, with each row's index among them: demonstrations repeat states
+    a lot (2,000 sampled rows of ten variables hold ~700 distinct ones), and encoding costs a
+    dictionary operation per cell. Rows are merged only where equal values are identical:
+    a column whose values are of more than one type (True == 1) is encoded row by row.
+    (None, None) when some state lacks a feature (then `get` reads each cell)."""
+    try:  # every state has every feature (the usual case): all cells in one C-level pass
+        if len(features) > 1:
+            tuples = list(map(operator.itemgetter(*features), states))
+        else:
+            tuples = [tuple(map(operator.itemgetter(f), states)) for f in features]
+            return tuples, None
+    except KeyError:
+        return None, None
+    keys = list(zip(tuples, opts))
+    first = dict.fromkeys(keys)
+    if len(first) == len(keys):
+        return list(zip(*tuples)), None
+    reps = list(first)
+    columns = list(zip(*(t for t, _ in reps)))
+    for i, col in enumerate(columns):
+        kinds = set(map(type, col))
+        kinds.discard(type(None))
+        if kinds <= {str}:
+            continue  # a text equals only the same text
+        every = set(map(type, map(operator.itemgetter(i), tuples)))
+        every.discard(type(None))
+        if len(every) > 1:
+            return list(zip(*tuples)), None
+    index = dict(zip(reps, range(len(reps))))
+    inv = np.fromiter(map(index.__getitem__, keys), dtype=np.int64, count=len(keys))
+    return columns, (inv, reps)

@@ -12,6 +12,8 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.special import gammaln
 
+from .data import TIE
+
 
 def family_counts(X: np.ndarray, w: np.ndarray, sizes: np.ndarray, child: int,
                   parents: Sequence[int]) -> np.ndarray:
@@ -107,6 +109,7 @@ class FamilyScorer:
             raise ValueError(f"unknown score {kind!r}: use 'bic' or 'bdeu'")
         if kind == "bdeu" and prior <= 0:
             raise ValueError("BDeu needs a positive equivalent sample size (prior)")
+        self.source = X  # the rows as given (Reproduction checks it counts the same ones)
         X, w = distinct_rows(X, w, sizes)
         self.X, self.w, self.sizes, self.kind, self.prior = X, w, sizes, kind, prior
         self.n = float(w.sum())
@@ -119,6 +122,8 @@ class FamilyScorer:
         self._groups: dict[tuple[int, ...], tuple[np.ndarray, int]] = {(): (np.zeros(len(X), dtype=np.int64), 1)}
         self._terms: dict[tuple[int, ...], float] = {}
         self._dense = max(4 * len(X), 64)
+        #: subset_scan renumbers a set's configurations densely beyond this many (tests lower it)
+        self.scan_dense = max(len(X), 64)
 
     def counts(self, child: int, parents: Sequence[int]) -> np.ndarray:
         """Dense (q, r) counts over every parent configuration (for building tables)."""
@@ -175,23 +180,58 @@ class FamilyScorer:
 
     def _side_by_side(self, child: int, inv: np.ndarray, nq: np.ndarray, cands: np.ndarray) -> np.ndarray:
         """Log-likelihood of child | (groups `inv[t]` refined by candidate `cands[t]`) for every t,
-        all counted in one bincount: each family's configurations get their own span of codes.
-        `inv` is one row per family (or one row shared by all); `nq[t]` is row t's group count."""
+        all counted in one bincount per chunk of families: each family's configurations get
+        their own span of codes, and a configuration's count is the sum of its child cells (no
+        second count). `inv` is one row per family (or one row shared by all); `nq[t]` is row
+        t's group count."""
         r = self._sizes[child]
         k, n = len(cands), inv.shape[1]
-        sz = self._size_arr[cands]
-        spans = nq * sz
-        offsets = np.concatenate(([0], np.cumsum(spans)[:-1]))
-        codes = (inv * sz[:, None] + self._colmat[cands] + offsets[:, None]).ravel()
-        w = np.broadcast_to(self.w, (k, n)).ravel()
-        total = int(spans.sum())
-        nj = np.bincount(codes, weights=w, minlength=total)
-        fam = np.bincount(codes * r + np.broadcast_to(self._cols[child], (k, n)).ravel(), weights=w,
-                          minlength=total * r)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tj = np.where(nj > 0, nj * np.log(nj), 0.0)
-            tf = np.where(fam > 0, fam * np.log(fam), 0.0)
-        return np.add.reduceat(tf, offsets * r) - np.add.reduceat(tj, offsets)
+        out = np.empty(k)
+        step = _chunk(n)
+        for a in range(0, k, step):
+            b = min(k, a + step)
+            sz = self._size_arr[cands[a:b]]
+            spans = nq[a:b] * sz
+            offsets = np.cumsum(spans) - spans
+            total = int(spans.sum())
+            rows = inv if len(inv) == 1 else inv[a:b]
+            codes = self._colmat[cands[a:b]] * r
+            codes += rows * (sz * r)[:, None]
+            codes += (offsets * r)[:, None]
+            codes += self._cols[child]
+            fam = np.bincount(codes.ravel(), weights=np.broadcast_to(self.w, (b - a, n)).ravel(), minlength=total * r)
+            nj = fam.reshape(total, r).sum(axis=1)
+            out[a:b] = np.add.reduceat(_xlogx(fam), offsets * r) - np.add.reduceat(_xlogx(nj), offsets)
+        return out
+
+    def prefill_pairs(self, nodes: Sequence[int]) -> None:
+        """Cache child | {parent} for every ordered pair of distinct nodes (BIC), counted in one
+        bincount per chunk of pairs: hill climbing's first delta matrix. A one-parent family's
+        parent term (Σ N_j log N_j) is the parent's own, computed once per node."""
+        if self.kind != "bic":
+            return
+        nodes = [int(v) for v in nodes]
+        pairs = [(j, i) for j in nodes for i in nodes if i != j and (j, (i,)) not in self._cache]
+        if len(pairs) < 2:
+            return
+        ch = np.array([j for j, _ in pairs], dtype=np.int64)
+        pa = np.array([i for _, i in pairs], dtype=np.int64)
+        n = len(self.X)
+        ll = np.empty(len(pairs))
+        step = _chunk(n)
+        for a in range(0, len(pairs), step):
+            b = min(len(pairs), a + step)
+            rc, sp = self._size_arr[ch[a:b]], self._size_arr[pa[a:b]]
+            spans = rc * sp
+            offs = np.cumsum(spans) - spans
+            codes = (self._colmat[pa[a:b]] * rc[:, None] + self._colmat[ch[a:b]] + offs[:, None]).ravel()
+            fam = np.bincount(codes, weights=np.broadcast_to(self.w, (b - a, n)).ravel(), minlength=int(spans.sum()))
+            ll[a:b] = np.add.reduceat(_xlogx(fam), offs)
+        nj = [np.bincount(self._cols[i], weights=self.w, minlength=self._sizes[i]) for i in nodes]
+        term = {i: float(_xlogx(c).sum()) for i, c in zip(nodes, nj)}
+        pen = 0.5 * self._logn
+        for t, (j, i) in enumerate(pairs):
+            self._cache[(j, (i,))] = float(ll[t]) - term[i] - pen * (self._sizes[j] - 1) * self._sizes[i]
 
     def extension_scores(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> np.ndarray:
         """Scores of child | parents ∪ {c} for every candidate c (none of them in parents), with
@@ -221,31 +261,136 @@ class FamilyScorer:
         if cs:
             self.extension_scores(child, parents, cs)
 
-    def prefill_level(self, child: int, prefixes: Sequence[tuple[int, ...]],
-                      candidates: Sequence[Sequence[int]]) -> None:
-        """extension_scores for many parent sets at once: every (prefix, candidate) pair of one
-        enumeration level counted in one bincount (BIC only; results equal __call__'s)."""
-        if self.kind != "bic":
-            return
-        pairs = [(k, c) for k, (ps, cs) in enumerate(zip(prefixes, candidates)) for c in cs
-                 if (child, tuple(sorted(ps + (c,)))) not in self._cache]
-        if len(pairs) < 2:
-            for k, c in pairs:
-                self(child, prefixes[k] + (c,))
-            return
-        groups = [self.groups(tuple(sorted(ps))) for ps in prefixes]
-        inv = np.stack([g[0] for g in groups])
-        nq = np.array([g[1] for g in groups], dtype=np.int64)
-        pk = np.array([k for k, _ in pairs], dtype=np.int64)
-        pc = np.array([c for _, c in pairs], dtype=np.int64)
-        r = self._sizes[child]
-        ll = self._side_by_side(child, inv[pk], nq[pk], pc)
-        q0 = np.ones(len(prefixes))
-        for k, ps in enumerate(prefixes):
-            for p in ps:
-                q0[k] *= self._sizes[p]
-        pen = 0.5 * self._logn * (r - 1)
-        for t, (k, c) in enumerate(pairs):
-            self._cache[(child, tuple(sorted(prefixes[k] + (c,))))] = \
-                float(ll[t]) - pen * float(q0[k]) * self._sizes[c]
+    def subset_scan(self, child: int, candidates: Sequence[int], k: int,
+                    rows_best: np.ndarray | None = None
+                    ) -> tuple[list[tuple[int, ...]], np.ndarray, np.ndarray | None]:
+        """Every parent set of at most `k` candidates, scored for `child` (BIC), level by level.
 
+        Returns the sets in enumeration order (size 0, then `itertools.combinations` order of
+        each size), their scores, and, when `rows_best` (each scorer row's tied-best child
+        values, as a boolean (rows, r) array) is given, the weight of the rows whose parent
+        configuration's tied-best values differ from their own (the reproduction check).
+
+        Why it is fast: a level's sets are the previous level's sets extended by one later
+        candidate, so every set's rows are numbered by refining its prefix's numbering with one
+        column, for all sets of a level at once (each set gets its own span of codes, renumbered
+        densely in one cumulative sum, so the spans stay as small as the configurations that
+        occur). One bincount per chunk of a level (see _chunk) counts every family; the
+        parent-configuration counts are its row sums. No per-set Python work but making the tuple.
+        """
+        if self.kind != "bic":
+            raise ValueError("subset_scan scores BIC only")
+        cands = np.asarray(list(candidates), dtype=np.int64)
+        m, n = len(cands), len(self.X)
+        r = self._sizes[child]
+        ccol = self._cols[child]
+        pen = 0.5 * self._logn * (r - 1)
+        w = self.w
+        sets: list[tuple[int, ...]] = [()]
+        scores = [np.array([self(child, ())])]
+        row_key = _mask_keys(rows_best) if rows_best is not None else None
+        bads: list[np.ndarray] = []
+        if row_key is not None:
+            tot = np.bincount(ccol, weights=w, minlength=r)[None, :]
+            bads.append(np.array([float(w[(_mask_keys(_best_of(tot))[0] != row_key).any(axis=1)].sum())]))
+        inv = np.zeros((1, n), dtype=np.int64)
+        nq = np.ones(1, dtype=np.int64)
+        last = np.full(1, -1, dtype=np.int64)
+        dense = self.scan_dense  # a set's group numbers are renumbered beyond this many
+        wt = np.tile(w, _chunk(n))
+        q = np.ones(1)
+        level = [()]
+        for size in range(1, min(k, m) + 1):
+            ext = m - 1 - last
+            pk = np.repeat(np.arange(len(level)), ext)
+            if len(pk) == 0:
+                break
+            starts = np.cumsum(ext) - ext
+            pj = np.arange(len(pk)) - np.repeat(starts, ext) + np.repeat(last + 1, ext)
+            pc = cands[pj]
+            new_level = [level[t] + (int(c),) for t, c in zip(pk.tolist(), pc.tolist())]
+            keep_inv = size < k
+            nxt_inv = np.empty((len(pk), n), dtype=np.int64) if keep_inv else None
+            nxt_nq = np.empty(len(pk), dtype=np.int64)
+            lvl_scores = np.empty(len(pk))
+            lvl_bad = np.empty(len(pk)) if row_key is not None else None
+            step = _chunk(n)
+            for a in range(0, len(pk), step):
+                b = min(len(pk), a + step)
+                ck, cc = pk[a:b], pc[a:b]
+                sz = self._size_arr[cc]
+                spans = nq[ck] * sz
+                offs = np.cumsum(spans) - spans
+                total = int(spans.sum())
+                raw = np.take(inv, ck, axis=0)  # the prefix's group, refined by the candidate
+                raw *= sz[:, None]
+                raw += self._colmat[cc]
+                codes = raw * r
+                codes += (offs * r)[:, None]
+                codes += ccol
+                fam = np.bincount(codes.ravel(), weights=wt[:codes.size], minlength=total * r)
+                famr = fam.reshape(total, r)
+                nj = famr.sum(axis=1)
+                ll = np.add.reduceat(_xlogx(fam), offs * r) - np.add.reduceat(_xlogx(nj), offs)
+                lvl_scores[a:b] = ll - pen * (q[ck] * sz)
+                if row_key is not None or (keep_inv and int(spans.max()) > dense):
+                    g = raw + offs[:, None]
+                if row_key is not None:
+                    gkey = _mask_keys(_best_of(famr))
+                    differs = gkey[g, 0] != row_key[:, 0]
+                    for word in range(1, gkey.shape[1]):
+                        differs |= gkey[g, word] != row_key[:, word]
+                    lvl_bad[a:b] = differs @ w
+                if keep_inv:
+                    if int(spans.max()) <= dense:  # the mixed-radix code is small enough as it is
+                        nxt_inv[a:b] = raw
+                        nxt_nq[a:b] = spans
+                    else:  # renumbered densely: only the configurations that occur
+                        present = nj > 0
+                        cum = np.concatenate(([0], np.cumsum(present)))
+                        before = cum[offs]
+                        nxt_inv[a:b] = cum[g] - before[:, None]  # cum[g] counts present codes below g's
+                        nxt_nq[a:b] = cum[offs + spans] - before
+            sets += new_level
+            scores.append(lvl_scores)
+            if lvl_bad is not None:
+                bads.append(lvl_bad)
+            if not keep_inv:
+                break
+            inv, nq, last, q, level = nxt_inv, nxt_nq, pj, q[pk] * self._size_arr[pc], new_level
+        return sets, np.concatenate(scores), (np.concatenate(bads) if row_key is not None else None)
+
+
+#: cells of one batch of families: numpy's temporaries stay under glibc's mmap threshold
+#: (128 KiB), so they are reused from the heap instead of being faulted in afresh every time
+#: (measured: 1.6x faster on the 10-variable benchmark than one batch per level)
+CHUNK_CELLS = 1 << 14
+
+
+def _chunk(n: int) -> int:
+    """Families per batch for data of n rows."""
+    return max(1, CHUNK_CELLS // max(n, 1))
+
+
+def _xlogx(x: np.ndarray) -> np.ndarray:
+    """x log x with 0 log 0 = 0."""
+    return x * np.log(np.where(x > 0, x, 1.0))
+
+
+def _best_of(counts: np.ndarray) -> np.ndarray:
+    """Tied-best columns of each row of counts (the same rule as structure's reproduction check)."""
+    tot = counts.sum(axis=1, keepdims=True)
+    p = counts / np.where(tot > 0, tot, 1.0)
+    return p >= p.max(axis=1, keepdims=True) - TIE
+
+
+def _mask_keys(mask: np.ndarray) -> np.ndarray:
+    """Boolean rows as (rows, words) keys, so two rows are equal iff their keys are: one exact
+    float per row (a binary number, exact below 2**53) for up to 52 columns, else the packed bytes."""
+    r = mask.shape[1]
+    if r <= 52:
+        return (mask @ _POW2[:r])[:, None]
+    return np.packbits(mask, axis=1)
+
+
+_POW2 = 2.0 ** np.arange(52)

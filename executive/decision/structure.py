@@ -74,11 +74,12 @@ def hill_climb(scorer: FamilyScorer, nodes: Sequence[int], *, max_parents: int,
         for i in pj:
             D[i, j] = scorer(nodes[j], tuple(sorted(nodes[p] for p in pj if p != i))) - local[j]
 
+    scorer.prefill_pairs(nodes)
     for j in range(n):
         column(j)
     tol_of = lambda v: TIE * max(1.0, abs(v))  # noqa: E731
+    R = np.zeros((n, n), dtype=bool)
     for _ in range(max_iter):
-        R = _closure(A)
         npar = A.sum(axis=0)
         room = npar < max_parents
         others = (R.astype(np.int64) @ A.astype(np.int64)) > 0  # i reaches j through another parent of j
@@ -98,13 +99,19 @@ def hill_climb(scorer: FamilyScorer, nodes: Sequence[int], *, max_parents: int,
         if op == 0:
             parents[j].discard(i)
             A[i, j] = False
+            R = _closure(A)
         elif op == 2:
             parents[j].add(i)
             A[i, j] = True
+            # what reaches i (or is i) now reaches what j reaches (or j): no closure needed
+            into, outof = R[:, i].copy(), R[j].copy()
+            into[i] = outof[j] = True
+            R |= into[:, None] & outof[None, :]
         else:
             parents[j].discard(i)
             parents[i].add(j)
             A[i, j], A[j, i] = False, True
+            R = _closure(A)
             local[i] = scorer(nodes[i], family(i))
             column(i)
         local[j] = scorer(nodes[j], family(j))
@@ -127,14 +134,21 @@ class Reproduction:
 
     def __init__(self, X: np.ndarray, w: np.ndarray, sizes: np.ndarray) -> None:
         complete = (X[:, :-1] >= 0).all(axis=1)
+        self.source = X
+        self.all_complete = bool(complete.all())
         Xc, wc = X[complete], w[complete]
         self.sizes = sizes
         k = int(sizes[-1])
+        self._radix = _radix(sizes[:-1])
         if len(Xc) == 0:
             self.states = np.zeros((0, X.shape[1] - 1), dtype=np.int64)
             self.counts = np.zeros((0, k))
         else:
-            self.states, inv = np.unique(Xc[:, :-1], axis=0, return_inverse=True)
+            if self._radix is not None:  # states as one mixed-radix code: sorts like the rows
+                codes, first, inv = np.unique(Xc[:, :-1] @ self._radix, return_index=True, return_inverse=True)
+                self.states, self._codes = Xc[first, :-1], codes
+            else:
+                self.states, inv = np.unique(Xc[:, :-1], axis=0, return_inverse=True)
             inv = inv.reshape(-1)
             self.counts = np.bincount(inv * k + Xc[:, -1], weights=wc,
                                       minlength=len(self.states) * k).reshape(len(self.states), k)
@@ -146,6 +160,16 @@ class Reproduction:
             (): (np.zeros(len(self.states), dtype=np.int64), 1)}
         self._cache: dict[tuple[int, ...], float] = {}
         self._cols = [np.ascontiguousarray(self.states[:, i]) for i in range(self.states.shape[1])]
+
+    def rows_best(self, scorer: FamilyScorer) -> np.ndarray | None:
+        """Each scorer row's demonstrated tied-best options, when the scorer counts exactly the
+        demonstrated rows (complete, the same array): then a parent set's inconsistency is a
+        by-product of counting its family (FamilyScorer.subset_scan). None otherwise (under
+        structural EM the scorer counts completed rows)."""
+        if scorer.source is not self.source or not self.all_complete or self._radix is None or not len(self.states):
+            return None
+        at = np.searchsorted(self._codes, scorer.X[:, :-1] @ self._radix)
+        return self.best[at]
 
     def _group(self, parents: tuple[int, ...]) -> tuple[np.ndarray, int]:
         g = self._groups.get(parents)
@@ -174,6 +198,19 @@ class Reproduction:
         return bad
 
 
+def _radix(sizes: np.ndarray) -> np.ndarray | None:
+    """Place values of a mixed-radix code of rows (first column most significant), or None when
+    the code could overflow int64."""
+    sz = [max(1, int(x)) for x in sizes]
+    if float(np.prod([float(x) for x in sz])) >= 2.0 ** 62:
+        return None
+    out, acc = [], 1
+    for x in reversed(sz):
+        out.append(acc)
+        acc *= x
+    return np.array(out[::-1], dtype=np.int64)
+
+
 def _best_mask(counts: np.ndarray) -> np.ndarray:
     tot = counts.sum(axis=1, keepdims=True)
     p = counts / np.where(tot > 0, tot, 1.0)
@@ -200,11 +237,20 @@ def decision_parents(scorer: FamilyScorer, features: Sequence[int], decision: in
 
     n_sets = sum(comb(len(features), i) for i in range(k + 1))
     if n_sets <= EXHAUSTIVE_LIMIT and not greedy:
-        # every family of the enumeration, scored in batches (one per prefix), before it runs
-        for size in range(k):
-            prefixes = list(combinations(features, size))
-            scorer.prefill_level(decision, prefixes,
-                                 [features[features.index(ps[-1]) + 1:] if ps else features for ps in prefixes])
+        if scorer.kind == "bic":
+            # every family of the enumeration counted level by level in batches (and, when the
+            # scorer counts the demonstrated rows, their reproduction check with them)
+            rows_best = repro.rows_best(scorer) if reproduce else None
+            sets, scores, bad = scorer.subset_scan(decision, features, k, rows_best)
+            if reproduce and bad is None:
+                bad = [repro.inconsistency(ps) for ps in sets]
+            neg = (-scores).tolist()
+            bads = [round(float(b), 9) for b in bad] if reproduce else [0.0] * len(sets)
+            best, b0, s0 = 0, bads[0], neg[0]
+            for t in range(1, len(sets)):
+                if bads[t] < b0 or (bads[t] == b0 and neg[t] < s0 - TIE):
+                    best, b0, s0 = t, bads[t], neg[t]
+            return sets[best]
         best, best_key = (), key(())
         for size in range(1, k + 1):
             for ps in combinations(features, size):
