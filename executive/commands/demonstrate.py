@@ -49,7 +49,7 @@ def run(args) -> int:
                         extra = f" ({result.reason})" if result.reason else ""
                         print(f"  {result.text}: {result.status}{extra}", file=sys.stderr)
                 if line.finish:
-                    summary = session.finish()
+                    summary = session.finish(keywords=line.keywords)
                 else:
                     summary = session.summary()
                 m = session.measures

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import logging
 import sys
 
@@ -28,6 +29,9 @@ def register(sub) -> None:
     p.add_argument("--gui-host", default="127.0.0.1", help="the page's address (default 127.0.0.1)")
     p.add_argument("--gui-port", type=int, default=8080, help="the page's port (default 8080)")
     p.add_argument("--no-camera", action="store_true", help="publish no camera frames (to measure their cost)")
+    p.add_argument("--fleet-offers", action=argparse.BooleanOptionalAction, default=None,
+                   help="offer the other robots' skills during demonstrations (and pull one when accepted);"
+                        " default: on behind a router (--connect), off otherwise")
     add_arguments(p, "daemon")
     add_world_options(p, window_flag="--window")
     p.set_defaults(func=run)
@@ -89,6 +93,7 @@ def run(args) -> int:
     except (LinkError, ScenarioError) as exc:
         library.close()
         raise InputError(str(exc)) from exc
+    daemon.fleet.offer_fleet(args.fleet_offers if args.fleet_offers is not None else bool(args.connect))
     where = (args.zenoh_config or ", ".join(args.listen or ([] if args.connect else ["tcp/127.0.0.1:7447"]))
              + "".join(f" (via {ep})" for ep in args.connect or []))
     if not args.quiet:

@@ -2,7 +2,8 @@
 
 At the prompt, lines are instructions; `:start [TASK]` begins a demonstration in a fresh world (the
 scenario's start state: the world is reset, and the prompt says so), `:here [TASK]` begins one in the
-world as it is now (the protocol's `initial`), `:undo`, `:finish`, `:abort`, `:quit` control it. Tab
+world as it is now (the protocol's `initial`), `:undo`, `:finish [KEYWORD, …]` (the words, comma-separated, that
+classify the task; searched by `library search`), `:abort`, `:quit` control it. Tab
 completes verbs and the scenario's names. If the daemon goes away, the prompt says so at once
 (liveliness), not after a command's time-out.
 
@@ -20,7 +21,7 @@ from executive.errors import EXIT_FAILED, EXIT_INPUT, InputError
 
 CONTROLS = ("start", "here", "undo", "finish", "abort")
 BANNER = ("instructions, or :start [TASK] (a fresh world)  :here [TASK] (from the world as it is)"
-          "  :undo  :finish  :abort  :quit")
+          "  :undo  :finish [KEYWORD, ...]  :abort  :quit")
 
 
 def register(sub) -> None:
@@ -152,6 +153,8 @@ def _prompt(client, args, lex) -> int:
                                   " first, or :start in a fresh world", file=sys.stderr)
                             continue
                         payload["initial"] = current_initial(last_state, lex)
+                elif action == "finish" and rest.strip():  # `:finish cooking, italian`: the task's keywords
+                    payload["keywords"] = [w.strip() for w in rest.split(",")]
                 verdict = send(client, "demonstration", payload, args.timeout)
                 if verdict["ok"] and action == "start":
                     note = (f"the world was reset to {payload['task']}'s start state for this demonstration"

@@ -194,9 +194,10 @@ class LinkClient:
         return self.send("interrupt", _present(action=action, instructor=instructor or self.instructor), timeout)
 
     def demonstration(self, action: str, task: str | None = None, instructor: str | None = None, *,
-                      name: str | None = None, args: list[str] | None = None, timeout: float = 5.0) -> Message:
+                      name: str | None = None, args: list[str] | None = None, keywords: list[str] | None = None,
+                      timeout: float = 5.0) -> Message:
         return self.send("demonstration", _present(action=action, task=task, instructor=instructor or self.instructor,
-                                                   name=name, args=args), timeout)
+                                                   name=name, args=args, keywords=keywords), timeout)
 
     def execute(self, task: str, initial: Mapping[str, str] | None = None, *, instructor: str | None = None,
                 max_steps: int | None = None, timeout: float = 5.0) -> Message:

@@ -49,6 +49,37 @@ def check_text(value: str, limit: int = MAX_NAME) -> str:
     return value
 
 
+#: keywords an instructor may give at Finished (the seed's task classification by metadata, 7.5.1)
+MAX_KEYWORDS = 16
+MAX_KEYWORD = 40
+KEYWORDS_RULE = (f"keywords are a list of at most {MAX_KEYWORDS} short texts, each 1-{MAX_KEYWORD} characters of"
+                 " printable text (no control characters), e.g. [\"cooking\", \"italian\"]")
+
+
+def check_keywords(values: object) -> list[str]:
+    """The keywords as stored: stripped, duplicates (ignoring case) dropped, order kept. ValueError
+    naming the offending keyword and the rule otherwise (why so strict: they are stored, served to the
+    whole fleet on l3d/<robot>/library/** and printed by `library search`)."""
+    if not isinstance(values, (list, tuple)):
+        raise ValueError(f"should be a list of texts, got {type(values).__name__}; {KEYWORDS_RULE}")
+    if len(values) > MAX_KEYWORDS:
+        raise ValueError(f"has {len(values)} keywords; {KEYWORDS_RULE}")
+    out: list[str] = []
+    for i, raw in enumerate(values):
+        if not isinstance(raw, str):
+            raise ValueError(f"keyword {i + 1} is a {type(raw).__name__}, not a text; {KEYWORDS_RULE}")
+        word = raw.strip()
+        if not word:
+            raise ValueError(f"keyword {i + 1} is empty or blank; {KEYWORDS_RULE}")
+        try:
+            check_text(word, MAX_KEYWORD)
+        except ValueError as exc:
+            raise ValueError(f"keyword {i + 1} ({word[:MAX_KEYWORD]!r}) {exc}; {KEYWORDS_RULE}") from None
+        if word.lower() not in {w.lower() for w in out}:
+            out.append(word)
+    return out
+
+
 def _instructor(value: str) -> str:
     check_text(value, 10 * MAX_NAME)
     return check_instructor(value)
@@ -127,6 +158,8 @@ class DemonstrationRequest(_Request):
     args: Annotated[list[Name], Field(max_length=MAX_ITEMS)] | None = None
     #: with `start`: the world the demonstration begins in (object → fixture), as a script line's `initial`
     initial: Annotated[dict[Name, Name], Field(max_length=MAX_ITEMS)] | None = None
+    #: with `finish`: words that classify the task (stored with the demonstration, searched fleet-wide)
+    keywords: Annotated[list[str], AfterValidator(check_keywords)] | None = None
 
     @field_validator("task", "instructor", "name")
     @classmethod
@@ -141,6 +174,8 @@ class DemonstrationRequest(_Request):
             raise ValueError(f"fields 'name' and 'args' are only valid with action 'select', not {self.action!r}")
         if self.action != "start" and self.initial is not None:
             raise ValueError(f"field 'initial' is only valid with action 'start', not {self.action!r}")
+        if self.action != "finish" and self.keywords is not None:
+            raise ValueError(f"field 'keywords' is only valid with action 'finish', not {self.action!r}")
         return self
 
 

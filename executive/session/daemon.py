@@ -114,10 +114,12 @@ class Daemon:
         self._starts: dict[str | None, collections.deque] = {}  # demonstration start times per instructor
         library.guard(self._library_stalled, self._library_resumed, busy_timeout=0.1)
         self.learner = OnlineLearner(library)  # relearns in the background after demonstrations and corrections
+        from executive.session.fleet_serve import FleetQueryables, with_pull  # fleet: library/**, status, pulls
         self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
-                               queries={name: self._asker(name) for name in ("view", "vocabulary", "choices", "library")})
-        from executive.session.fleet_serve import FleetQueryables  # l3d/<robot>/library/** and status (fleet)
-        self.fleet = FleetQueryables(self.link._session, robot, self._asker("fleet"))
+                               queries=with_pull({name: self._asker(name) for name in ("view", "vocabulary", "choices",
+                                                                                       "library")}, lambda: self.fleet))
+        self.fleet = FleetQueryables(self.link._session, robot, self._asker("fleet"), library=library,
+                                     scenario=scenario.name, feedback=self.feedback)
         self.publish_state()
 
     # -- the Zenoh side (callback threads) ---------------------------------------------------------
@@ -344,7 +346,7 @@ class Daemon:
             task = req.task or self.scenario.name
             teach = TeachingSession(self.world, self.library, task=task, instructor=req.instructor,
                                     scenario=self.scenario.name, meta={"source": "zenoh", "seed": self.seed})
-            teach.matcher, teach.library_policy = offers_for(self.library)
+            teach.matcher, teach.library_policy = offers_for(self.library, self.fleet)
             rid = teach.start()  # the demonstration exists only once its record does (nothing half-applied)
             self.teach = teach
             self._starts.setdefault(req.instructor, collections.deque()).append(time.monotonic())
@@ -370,7 +372,7 @@ class Daemon:
             self.feedback("success", ref, f"undone: {result.step.instruction}", {"undone": result.step.instruction})
             return Verdict.accept(ref)
         if action == "finish":
-            summary = self.teach.finish()
+            summary = self.teach.finish(keywords=req.keywords)
             self.feedback("success", rid, f"demonstration {rid} finished" +
                           ("" if summary["goal_reached"] else " (goal not reached: kept, marked failed, not learned"
                                                               " from)"), {"record": rid, **summary})
@@ -539,11 +541,14 @@ class Daemon:
             except (ValueError, KeyError) as exc:
                 return {"ok": False, "error": str(exc.args[0]) if exc.args else str(exc)}
             if self.teach is not None:  # the demonstration in progress offers the new name from now on
-                self.teach.matcher, self.teach.library_policy = offers_for(self.library)
+                self.teach.matcher, self.teach.library_policy = offers_for(self.library, self.fleet)
             self.feedback("success", None, f"renamed {old} to {new}", {"renamed": {"old": old, "new": new},
                                                                       "tasks": touched})
             return {"ok": True, "renamed": {"old": old, "new": new}, "tasks": touched}
-        return {"ok": False, "error": f"library query action {action!r} is unknown; valid: list, rename"}
+        if action == "pull":  # the page's pull button (session/fleet.py; the document fetched by fleet_serve)
+            from executive.session.offers import pull_answer
+            return pull_answer(self, req)
+        return {"ok": False, "error": f"library query action {action!r} is unknown; valid: list, rename, pull"}
 
     def _ask_fleet(self, req: dict) -> dict:
         from executive.session.fleet import daemon_answer
@@ -729,6 +734,7 @@ class Daemon:
             self.feedback(msg["kind"], None, msg["text"], msg["data"])
         if self.renderer is not None:
             self.renderer.close()
+        self.fleet.close()
         self.link.close()
         while True:  # callers still waiting get an answer
             try:

@@ -99,11 +99,12 @@ def _verbs(texts: Iterable[str]) -> list[str]:
     return sorted(out)
 
 
-def _keywords(library: Library, task: str | None) -> list[str]:
-    """Keywords instructors gave when they finished a demonstration (`summary.keywords`, where a client sent them)."""
+def _keywords(library: Library, task: str | None, meta: Mapping[str, Any] | None = None) -> list[str]:
+    """Keywords instructors gave when they finished a demonstration of `task` (`summary.keywords`), and
+    those a pulled skill brought along (`meta.keywords`: its demonstrations stayed on the robot it came from)."""
+    words: set[str] = {str(k) for k in (meta or {}).get("keywords") or [] if str(k).strip()}
     if not task:
-        return []
-    words: set[str] = set()
+        return sorted(words)
     for info in library.records(task=task, kind="demonstration"):
         kw = (info.summary or {}).get("keywords")
         if isinstance(kw, str):
@@ -113,9 +114,44 @@ def _keywords(library: Library, task: str | None) -> list[str]:
     return sorted(words)
 
 
+def _skill_keywords(library: Library, origin: Mapping[str, Any], entry: Mapping[str, Any]) -> list[str]:
+    """A skill's keywords: learned here, those of the demonstrations of the task it was learned in;
+    pulled, those it was pulled with (its demonstrations are on the robot that learned it)."""
+    meta = entry.get("meta") or {}
+    return _keywords(library, None if meta.get("origin") else origin.get("learned_in"), meta)
+
+
+def signature(library: Library) -> tuple:
+    """What the index and the documents depend on, read in two small queries (~0.3 ms): the finished
+    demonstrations (their keywords, instructors and steps) and every diagram's newest version.
+    fleet_serve memoises its answers by it."""
+    demos = tuple((i.id, i.complete, i.finished) for i in library.records(kind="demonstration") if i.complete)
+    names = tuple((n, v[-1]["version"], len(v)) for n in library.diagram_names() if (v := library.diagram_versions(n)))
+    return demos, names
+
+
+class _Reads:
+    """A library seen by one index or document: each task's demonstrations are read once (they are
+    most of the cost: an index used to read them once per task and per subtask)."""
+
+    def __init__(self, library: Library) -> None:
+        self._library = library
+        self._demos: dict[tuple, list] = {}
+
+    def demonstrations(self, task: str, complete_only: bool = False):
+        key = (task, complete_only)
+        if key not in self._demos:
+            self._demos[key] = self._library.demonstrations(task, complete_only=complete_only)
+        return self._demos[key]
+
+    def __getattr__(self, name: str):
+        return getattr(self._library, name)
+
+
 def index(library: Library, robot: str, scenario: str | None = None) -> dict:
     """The `library/index` document: every task and subtask this library can give away."""
     from executive.decision import policy_from_json
+    library = _Reads(library)  # type: ignore[assignment]
     tasks = []
     for name in library.diagram_names(kind="task"):
         entry = _newest(library, name)  # the shared policy (what a run without instructor uses)
@@ -127,9 +163,10 @@ def index(library: Library, robot: str, scenario: str | None = None) -> dict:
             continue
         texts = [t for st in policy.subtasks.values() for t in st.flat]
         demo_texts = [s.instruction for r in library.demonstrations(name, complete_only=True) for s in r.steps]
+        origin = _origin(library, robot, name, "task", entry)
         tasks.append({"name": name, "kind": "task", "version": entry["version"],
-                      "subtasks": sorted(policy.subtasks), "origin": _origin(library, robot, name, "task", entry),
-                      "verbs": _verbs(texts + demo_texts), "keywords": _keywords(library, name),
+                      "subtasks": sorted(policy.subtasks), "origin": origin,
+                      "verbs": _verbs(texts + demo_texts), "keywords": _skill_keywords(library, origin, entry),
                       "objects": sorted({o for st in policy.subtasks.values() for o in _objects(library, name, st)})})
     subtasks = []
     for name in library.diagram_names(kind="subtask"):
@@ -145,7 +182,7 @@ def index(library: Library, robot: str, scenario: str | None = None) -> dict:
         subtasks.append({"name": name, "kind": "subtask", "version": entry["version"], "parameters": list(st.params),
                          "steps": list(st.flat), "learned_in": learned_in, "origin": origin,
                          "verbs": _verbs(st.flat), "objects": _objects(library, learned_in, st),
-                         "keywords": _keywords(library, learned_in)})
+                         "keywords": _skill_keywords(library, origin, entry)})
     return {"ok": True, "robot": robot, "scenario": scenario, "tasks": tasks, "subtasks": subtasks}
 
 
@@ -154,6 +191,7 @@ def document(library: Library, robot: str, kind: str, name: str) -> dict:
     if kind not in KINDS:
         return {"ok": False, "error": f"library/{kind}: unknown kind; valid: library/index, "
                                       + ", ".join(f"library/{k}/<name>" for k in KINDS)}
+    library = _Reads(library)  # type: ignore[assignment]
     names = library.diagram_names(kind=kind)
     if name not in names:
         return {"ok": False, "error": f"robot {robot!r} has no {kind} {name!r}; its {kind}s: {', '.join(names) or 'none'}"}
@@ -161,8 +199,11 @@ def document(library: Library, robot: str, kind: str, name: str) -> dict:
     if entry is None:
         return {"ok": False, "error": f"robot {robot!r} has no shared policy of task {name!r} (only instructors' own)"}
     _version, blob = library.load_diagram(name, version=entry["version"])
+    meta = dict(entry.get("meta") or {})
+    origin = _origin(library, robot, name, kind, entry)
+    meta["keywords"] = _skill_keywords(library, origin, entry)
     return {"ok": True, "kind": kind, "name": name, "version": entry["version"], "blob": blob,
-            "meta": entry.get("meta") or {}, "origin": _origin(library, robot, name, kind, entry)}
+            "meta": meta, "origin": origin}
 
 
 def answer(library: Library, robot: str, scenario: str | None, path: str) -> dict:
@@ -282,7 +323,19 @@ def status(daemon) -> dict:
     elif daemon.teach is not None:
         task = daemon.teach.task
     return {"ok": True, "robot": daemon.robot_name, "scenario": daemon.scenario.name, "mode": daemon.mode,
-            "task": task, "running": daemon.running_text()}
+            "task": task, "running": daemon.running_text(), "fleet": daemon.fleet.status()}
+
+
+def announce_pull(feedback, out: Mapping[str, Any], during: str | None = None) -> dict:
+    """A `success` feedback for a pull (`data.pulled`: name, kind, version, origin, stored)."""
+    o = out["origin"]
+    who = f", taught by {o['instructor']}" if o.get("instructor") else ""
+    src = f"{o.get('robot')}'s {o.get('kind')} {o.get('name')} v{o.get('version')}{who}"
+    text = (f"pulled {src} into the library as {out['kind']} {out['name']} v{out['version']}" if out["stored"]
+            else f"already in the library: {out['kind']} {out['name']} v{out['version']} is {src}")
+    pulled = {k: out[k] for k in ("name", "kind", "version", "origin", "stored")}
+    feedback("success", None, text + (f" ({during})" if during else ""), {"pulled": pulled})
+    return pulled
 
 
 def daemon_answer(daemon, path: str) -> dict:

@@ -6,7 +6,7 @@ import json
 from collections.abc import Iterator
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 
 class ScriptError(ValueError):
@@ -24,6 +24,14 @@ class ScriptLine(BaseModel):
     goal: str | None = None
     #: False: the instructor never pressed Finished (the record stays incomplete)
     finish: bool = True
+    #: what the instructor typed into Finished's keywords field (link.messages.check_keywords' rule)
+    keywords: list[str] | None = None
+
+    @field_validator("keywords")
+    @classmethod
+    def _keywords(cls, v: list[str] | None) -> list[str] | None:
+        from executive.link.messages import check_keywords
+        return None if v is None else check_keywords(v)
 
 
 def parse_line(text: str, where: str) -> ScriptLine:

@@ -369,8 +369,11 @@ class TeachingSession:
         return {"task": self.task, "instructor": self.instructor, "instructions": m.instructions,
                 "valid": m.valid, "bad": m.bad, "undo": m.undo, "goal_reached": self.world.goal_reached()}
 
-    def finish(self) -> dict:
-        """The instructor pressed Finished: record the terminal `done` at the final state."""
+    def finish(self, keywords: list[str] | None = None) -> dict:
+        """The instructor pressed Finished: record the terminal `done` at the final state.
+
+        `keywords` (already checked, link.messages.check_keywords) classify the task; they are kept in
+        the record's summary, where the fleet's library index and `library search` find them."""
         final = perceive(self.world).to_dict()
         self._store(Step(index=len(self.steps), instruction="done", chosen_by="instructor",
                          instructor=self.instructor, result="success", state_before=final, state_after=final,
@@ -378,6 +381,8 @@ class TeachingSession:
         self.measures.sim_time = self.world.sim_time - self._sim0
         self.measures.wall_time = (time.time() - self._t0) if self._t0 else 0.0
         summary = self.summary()
+        if keywords:
+            summary["keywords"] = list(keywords)
         if self.library is not None and self.record_id is not None:
             self.library.finish(self.record_id, {**summary, "sim_time": self.measures.sim_time,
                                                  "wall_time": self.measures.wall_time,
