@@ -191,15 +191,19 @@ def risotto_learning(demos, repeat):
     last = demos[-1]
 
     def added():
+        from executive.session.learning import Update, compute_update
         clear_cache()
         everything(demos[:-1])  # the learned library, as a running daemon holds it
+        # what the daemon's on-line worker runs (session/online.py): learning.compute_update for
+        # the shared policy and the demonstrator's own, nothing else
+        update = Update("risotto", demos, [], None, None, [last["instructor"]] if last["instructor"] else [])
         t, w = time.process_time(), time.perf_counter()
-        learn_policy(demos, task="risotto")
-        learn_policy(demos, task="risotto", instructor=last["instructor"])
+        compute_update(update)
         return time.process_time() - t, time.perf_counter() - w
 
     best = min((added() for _ in range(repeat)), key=lambda x: x[0])
-    rows.append(("risotto: one demonstration added to a learned library (shared + its instructor's)",
+    rows.append(("risotto: one demonstration added to a learned library (the on-line worker's"
+                 " compute_update: shared + its instructor's)",
                  best[0], best[1], f"{len(who) - 1} -> {len(who)} demonstrations"))
     return rows
 

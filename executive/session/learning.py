@@ -144,17 +144,9 @@ def subtask_library(library: Library):
     return SubtaskMatcher(known), runner
 
 
-def _keep_names(policy: HierarchicalPolicy, library: Library, task: str) -> None:
-    """A relearned subtask with the same steps as one the operator renamed keeps the operator's name."""
-    try:
-        previous = load_policy(library, task)
-    except NothingToLearn:
-        return
-    keep_names_from(policy, previous)
-
-
 def keep_names_from(policy: HierarchicalPolicy, previous) -> None:
-    """`_keep_names` from a policy read beforehand (the on-line learner's worker has no library)."""
+    """A relearned subtask with the same steps as one of `previous` (read beforehand: the
+    on-line learner's worker has no library) keeps `previous`'s name, e.g. one the operator gave."""
     if not isinstance(previous, HierarchicalPolicy):
         return
     names = {tuple(st.flat): name for name, st in previous.subtasks.items()}
@@ -162,6 +154,85 @@ def keep_names_from(policy: HierarchicalPolicy, previous) -> None:
         old = names.get(tuple(st.flat))
         if old and old != name and old not in policy.subtasks:
             policy.rename(name, old)
+
+
+@dataclass
+class Update:
+    """What relearning a task needs, read from the library on the thread that owns it: plain
+    data and fresh policy objects, so the learning itself (`compute_update`) needs no library
+    and can run in the daemon's background worker (SQLite stays on the main thread)."""
+
+    task: str
+    demos: list[dict]
+    fixes: list[dict]  # the corrections in force, oldest first (their stored payloads)
+    reuse: list[Policy] | None  # other tasks' policies, whose subtasks may be reused
+    previous: object | None  # the task's current shared policy, whose subtask names are kept
+    instructors: list[str]  # whose own policy is relearned (each has demonstrations here)
+    used: frozenset[str] = frozenset()  # ids of the corrections replayed
+
+
+@dataclass
+class Updated:
+    """The policies `compute_update` learned, for `store_update`."""
+
+    update: Update
+    policy: HierarchicalPolicy
+    applied: int  # corrections replayed into the shared policy
+    own: dict[str, HierarchicalPolicy]
+
+
+def read_update(library: Library, task: str, *, instructors: bool | list[str] = True,
+                include_failed: bool = False) -> Update:
+    """Everything `compute_update` needs (raises NothingToLearn without usable demonstrations).
+    `instructors`: True for every instructor with demonstrations, else those listed that have some."""
+    demos = demonstrations(library, task, include_failed=include_failed)
+    if not demos:
+        known = ", ".join(library.tasks()) or "none"
+        raise NothingToLearn(f"no complete demonstrations of task '{task}' in the library (tasks with records: {known});"
+                             " record some with `executive demonstrate SCENARIO --script FILE`")
+    try:
+        previous = load_policy(library, task)
+    except NothingToLearn:
+        previous = None
+    fixes = [c for c in library.corrections(task) if c.data.get("state") is not None]
+    everyone = sorted({d["instructor"] for d in demos if d["instructor"]})
+    chosen = everyone if instructors is True else [w for w in everyone if instructors and w in instructors]
+    return Update(task, demos, [c.data for c in fixes], other_subtasks(library, task) or None, previous, chosen,
+                  frozenset(c.id for c in fixes))
+
+
+def compute_update(u: Update) -> Updated:
+    """The learning: no library, no world. The shared policy and each listed instructor's own
+    (their demonstrations weigh INSTRUCTOR_WEIGHT), relearned subtasks keeping the names the
+    previous policy gave them, the corrections in force replayed (an instructor's own policy
+    replays that instructor's). Segmentation and diagram searches are cached in memory by
+    content (decision/learn_hierarchy.py), so a process that keeps running (the daemon) pays
+    only for what the new demonstration changed."""
+    policy = learn_policy(u.demos, task=u.task, library_subtasks=u.reuse)
+    keep_names_from(policy, u.previous)
+    applied = _replay(policy, u.fixes)
+    own = {}
+    for who in u.instructors:
+        mine = learn_policy(u.demos, task=u.task, library_subtasks=u.reuse, instructor=who)
+        keep_names_from(mine, policy)  # the shared policy's names, which kept the previous ones
+        _replay(mine, [f for f in u.fixes if f.get("instructor") == who])
+        own[who] = mine
+    return Updated(u, policy, applied, own)
+
+
+def store_update(library: Library, done: Updated, meta: dict | None = None) -> LearnReport:
+    """Store the learned policies as new versions (the shared one, its subtasks, each instructor's)."""
+    u, policy = done.update, done.policy
+    meta = {"format": "hierarchical", "demonstrations": len(u.demos), "corrections": done.applied,
+            "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden), **(meta or {})}
+    version = library.save_diagram(u.task, policy.to_json(), meta=meta)
+    for name, part in policy.parts().items():
+        if name in policy.subtasks:
+            library.save_diagram(name, part, kind="subtask", meta={"learned_in": u.task})
+    per = {who: library.save_diagram(u.task, own.to_json(), instructor=who, meta={**meta, "instructor": who})
+           for who, own in done.own.items()}
+    rows = sum(len(d["steps"]) for d in u.demos)
+    return LearnReport(u.task, version, len(u.demos), done.applied, rows, policy, per)
 
 
 def learn_task(library: Library, task: str, *, instructors: bool | list[str] = True,
@@ -174,59 +245,37 @@ def learn_task(library: Library, task: str, *, instructors: bool | list[str] = T
     instructor's, so a relearn in the same process after one more demonstration costs one
     segmentation and the diagrams' searches (see docs/decision.md, "Learning speed").
     Demonstrations that did not reach the goal are left out unless `include_failed`.
+    The same three steps as the daemon's on-line learner (session/online.py), in one thread.
     """
-    demos = demonstrations(library, task, include_failed=include_failed)
-    if not demos:
-        known = ", ".join(library.tasks()) or "none"
-        raise NothingToLearn(f"no complete demonstrations of task '{task}' in the library (tasks with records: {known});"
-                             " record some with `executive demonstrate SCENARIO --script FILE`")
-    reuse = other_subtasks(library, task) or None
-    fixes = corrections(library, task)
-    policy = learn_policy(demos, task=task, library_subtasks=reuse)
-    _keep_names(policy, library, task)
-    applied = _replay(policy, fixes)
-    meta = {"format": "hierarchical", "demonstrations": len(demos), "corrections": applied,
-            "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden)}
-    version = library.save_diagram(task, policy.to_json(), meta=meta)
-    for name, part in policy.parts().items():
-        if name in policy.subtasks:
-            library.save_diagram(name, part, kind="subtask", meta={"learned_in": task})
-    per = {}
-    everyone = sorted({d["instructor"] for d in demos if d["instructor"]})
-    chosen = everyone if instructors is True else [w for w in everyone if instructors and w in instructors]
-    for who in chosen:
-        own = learn_policy(demos, task=task, library_subtasks=reuse, instructor=who)
-        _keep_names(own, library, task)
-        _replay(own, [f for f in fixes if f.get("instructor") == who])
-        per[who] = library.save_diagram(task, own.to_json(), instructor=who, meta={**meta, "instructor": who})
-    rows = sum(len(d["steps"]) for d in demos)
-    return LearnReport(task, version, len(demos), applied, rows, policy, per)
+    u = read_update(library, task, instructors=instructors, include_failed=include_failed)
+    return store_update(library, compute_update(u))
 
 
-def update_with(library: Library, task: str, record_id: str | None = None) -> LearnReport:
+def update_with(library: Library, task: str, record_id: str | None = None, *,
+                instructor: str | None = None) -> LearnReport:
     """The incremental entry point for on-line learning: call it after a demonstration of `task`
-    was stored (`record_id`, the finished record) or a correction was recorded (no record).
+    was stored (`record_id`, the finished record) or a correction was recorded (no record;
+    `instructor`, who corrected).
 
-    Relearns the shared policy and the policy of the instructor who gave that demonstration
-    (with a correction: only the shared one), stores both as new versions and returns the
-    report; the next `load_policy` (the next run) uses them. The other instructors' policies
-    keep their version until the next `learn_task` (`executive learn`): one more demonstration
-    is background (weight 1) to them, their own demonstrations weigh 10.
+    Relearns the shared policy and the policy of the instructor who gave that demonstration or
+    correction (if they have demonstrations of the task), stores them as new versions and
+    returns the report; the next `load_policy` (the next run) uses them. The other instructors'
+    policies keep their version until the next `learn_task` (`executive learn`): one more
+    demonstration is background (weight 1) to them, their own demonstrations weigh 10.
 
     Cost, measured in bench/decision.py: one segmentation of all demonstrations plus the
     searches of the diagrams whose rows changed; the rest is cached in memory by content, so
-    a daemon that keeps running learns faster than a fresh `executive learn` process. Safe to
-    run in a background thread (it reads the library and writes new versions only; learning
-    itself touches no shared state but the content-keyed caches, which only ever gain entries).
+    a process that keeps running learns faster than a fresh `executive learn` process. The
+    daemon runs the same three steps (read_update, compute_update, store_update) split
+    between its main thread (library) and its background worker (compute_update).
     """
-    who: list[str] = []
+    who = [instructor] if instructor else []
     if record_id is not None:
         record = library.record(record_id)
         if record.info.task != task:
             raise ValueError(f"record {record_id} is a demonstration of '{record.info.task}', not of '{task}'")
-        if record.info.instructor:
-            who = [record.info.instructor]
-    return learn_task(library, task, instructors=who)
+        who = [record.info.instructor] if record.info.instructor else []
+    return store_update(library, compute_update(read_update(library, task, instructors=who)))
 
 
 def load_policy(library: Library, task: str, *, version: int | None = None, instructor: str | None = None):

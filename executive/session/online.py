@@ -10,6 +10,8 @@ The daemon's main thread owns PyBullet and SQLite, so the work is split in three
    policies as text. The next `poll()` stores them as new diagram versions and returns what to
    announce as `learned` feedback; the next `execute` loads that version.
 
+The three steps are session/learning.py's read_update, compute_update and store_update, the same
+ones `update_with` and `executive learn` run in one thread, so an on-line result is the batch one.
 Only what changed is relearned: the shared policy and the policy of the instructor who taught or
 corrected, not every instructor's. Requests for the same task and instructor made while a job
 runs coalesce into one more job with the newest data, so a burst costs at most two relearns.
@@ -23,7 +25,6 @@ from collections import OrderedDict
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
-from executive.decision import HierarchicalPolicy, learn_policy
 from executive.memory import Library
 from executive.session import learning
 
@@ -41,46 +42,28 @@ class _Request:
 
 @dataclass
 class _Job:
-    """Everything the worker needs, read on the main thread: plain data and fresh policy objects."""
+    """What the worker learns from (read on the main thread by learning.read_update)."""
 
     request: _Request
-    demos: list[dict]
-    fixes: list[dict]
-    reuse: list[HierarchicalPolicy] | None
-    previous: object | None  # the task's current shared policy, whose subtask names are kept
-    used: frozenset[str] = frozenset()  # ids of the corrections replayed
+    update: learning.Update
 
 
 @dataclass
 class Learned:
-    """A worker's result, stored by the main thread."""
+    """A worker's result, stored by the main thread (learning.store_update)."""
 
     request: _Request
-    blob: str
-    meta: dict
-    parts: dict[str, str]  # subtask name -> its diagram
-    own: str | None  # the instructor's own policy, if they have demonstrations
-    corrections: int
-    used: frozenset[str] = frozenset()
+    updated: learning.Updated
+
+    @property
+    def used(self) -> frozenset[str]:
+        return self.updated.update.used
 
 
 def learn_job(job: _Job) -> Learned:
-    """The worker's part: no world, no database. Mirrors learning.learn_task for one instructor."""
-    req = job.request
-    policy = learn_policy(job.demos, task=req.task, library_subtasks=job.reuse)
-    learning.keep_names_from(policy, job.previous)
-    applied = learning._replay(policy, job.fixes)
-    meta = {"format": "hierarchical", "demonstrations": len(job.demos), "corrections": applied,
-            "subtasks": sorted(policy.subtasks), "hidden": list(policy.hidden), "source": f"online {req.trigger}",
-            "trigger": req.record}
-    parts = {name: part for name, part in policy.parts().items() if name in policy.subtasks}
-    own = None
-    if req.instructor and any(d["instructor"] == req.instructor for d in job.demos):
-        mine = learn_policy(job.demos, task=req.task, library_subtasks=job.reuse, instructor=req.instructor)
-        learning.keep_names_from(mine, job.previous)
-        learning._replay(mine, [f for f in job.fixes if f.get("instructor") == req.instructor])
-        own = mine.to_json()
-    return Learned(req, policy.to_json(), meta, parts, own, applied, job.used)
+    """The worker's part: no world, no database — learning.compute_update, exactly what
+    `update_with` and `executive learn` compute, so an on-line result equals the batch one."""
+    return Learned(job.request, learning.compute_update(job.update))
 
 
 class OnlineLearner:
@@ -137,31 +120,23 @@ class OnlineLearner:
         return out
 
     def _job(self, req: _Request) -> _Job | None:
-        demos = learning.demonstrations(self.library, req.task)
-        if not demos:
-            return None
+        """The shared policy and the demonstrator's (or corrector's) own, if they have demonstrations."""
         try:
-            previous = learning.load_policy(self.library, req.task)
+            update = learning.read_update(self.library, req.task, instructors=[req.instructor] if req.instructor else [])
         except learning.NothingToLearn:
-            previous = None
-        fixes = [c for c in self.library.corrections(req.task) if c.data.get("state") is not None]
-        return _Job(req, demos, [c.data for c in fixes], learning.other_subtasks(self.library, req.task) or None,
-                    previous, frozenset(c.id for c in fixes))
+            return None
+        return _Job(req, update)
 
     def _store(self, result: Learned) -> dict:
         req = result.request
-        version = self.library.save_diagram(req.task, result.blob, meta=result.meta)
-        for name, part in result.parts.items():
-            self.library.save_diagram(name, part, kind="subtask", meta={"learned_in": req.task})
-        own = None
-        if result.own is not None:
-            own = self.library.save_diagram(req.task, result.own, instructor=req.instructor,
-                                            meta={**result.meta, "instructor": req.instructor})
+        report = learning.store_update(self.library, result.updated,
+                                       meta={"source": f"online {req.trigger}", "trigger": req.record})
         seconds = round(time.perf_counter() - req.since, 3)
-        data = {"task": req.task, "instructor": req.instructor, "version": version, "seconds": seconds,
-                "instructor_version": own, "trigger": req.trigger, "record": req.record,
-                "demonstrations": result.meta["demonstrations"], "corrections": result.corrections}
-        return {"kind": "learned", "text": f"learned {req.task} v{version} in {seconds:.2f} s"
+        data = {"task": req.task, "instructor": req.instructor, "version": report.version, "seconds": seconds,
+                "instructor_version": report.instructors.get(req.instructor) if req.instructor else None,
+                "trigger": req.trigger, "record": req.record,
+                "demonstrations": report.demonstrations, "corrections": report.corrections}
+        return {"kind": "learned", "text": f"learned {req.task} v{report.version} in {seconds:.2f} s"
                 f" (after the {req.trigger} by {req.instructor or 'anonymous'})", "data": data}
 
     def close(self, timeout: float = 30.0) -> list[dict]:
