@@ -42,10 +42,11 @@ def run(args) -> int:
     out = result.run
     if args.json:
         emit({"record": result.record, "step": result.step, "text": result.text, "replaces": result.replaces,
-              "changed": result.changed, "versions": result.versions, "run": out})
+              "changed": result.changed, "versions": result.versions, "diagram": result.diagram,
+              "run": out})
     else:
         print(f"correction stored: {result.record} step {result.step}: '{result.text}' instead of '{result.replaces}';"
-              f" updated {', '.join(result.changed)} ({', '.join(f'{k} v{v}' for k, v in result.versions.items())})")
+              f" updated {', '.join(result.changed)} (stored as {result.diagram})")
         if out is not None:
             print(f"run {out['record']} from the world before step {result.step}:")
             for i, s in enumerate(out["steps"], result.step):

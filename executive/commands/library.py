@@ -110,7 +110,7 @@ def rename(args, old: str, new: str) -> int:
             instructors = sorted({v["instructor"] for v in library.diagram_versions(task)}, key=lambda x: x or "")
             for who in instructors:
                 newest = [v["version"] for v in library.diagram_versions(task) if v["instructor"] == who]
-                blob = library.load_diagram(task, version=max(newest))[1]
+                blob = library.load_diagram(task, version=max(newest), instructor=who)[1]
                 policy = policy_from_json(blob, task)
                 if old not in policy.subtasks:
                     continue

@@ -11,7 +11,7 @@ from executive.errors import InputError
 
 def register(sub) -> None:
     p = sub.add_parser("log", help="print a demonstration's or execution's steps and events")
-    p.add_argument("id", metavar="ID", help="any id `executive library` lists: demo-000001, exec-000002, diag-hanoi-v3")
+    p.add_argument("id", metavar="ID", help="any id `executive library` lists: demo-000001, exec-000002, diag-hanoi-v3 (the shared policy's version 3), diag-hanoi@p01-v2 (instructor p01's own, version 2)")
     p.add_argument("--json", action="store_true", help="the whole record (info, steps, events; a diagram version's document) as one JSON object")
     p.add_argument("--states", action="store_true", help="also print the state before each step")
     p.set_defaults(func=run)
@@ -67,27 +67,32 @@ def _event(e: dict) -> None:
 
 
 def _diagram(library, args) -> int:
-    """A diagram version: who made it, when, from what; the stored document with --json."""
+    """A diagram version: who made it, when, from what; the stored document with --json.
+
+    Ids are the ones `library` lists: `diag-hanoi-v3` is version 3 of the shared hanoi policy,
+    `diag-hanoi@p01-v3` version 3 of instructor p01's own (each diagram counts its own versions)."""
     import datetime
 
-    from executive.memory.diagrams import diagram_id
     for name in library.diagram_names():
         for v in library.diagram_versions(name):
-            if diagram_id(name, v["version"]) != args.id:
+            if v["id"] != args.id:
                 continue
-            found = library.load_diagram(name, version=v["version"])
+            found = library.load_diagram(name, version=v["version"], instructor=v["instructor"])
             assert found is not None
             if args.json:
-                say(json.dumps({"id": args.id, "kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
+                say(json.dumps({"kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
                 return 0
             when = datetime.datetime.fromtimestamp(v["created"]).strftime("%Y-%m-%d %H:%M:%S")
             who = f"instructor {v['instructor']}'s own" if v["instructor"] else "shared"
-            say(f"{args.id}: {v['kind']} diagram {name} version {v['version']} ({who}), saved {when}")
+            count = sum(1 for w in library.diagram_versions(name) if w["instructor"] == v["instructor"])
+            say(f"{args.id}: {v['kind']} diagram {name} version {v['version']} of {count} ({who}), saved {when}")
+            if "old_version" in v:
+                say(f"  numbered {v['old_version']} before the library's schema 2 (one counter per task name then)")
             for key, value in sorted((v.get("meta") or {}).items()):
                 say(f"  {key}: {value}")
             say(f"  structure and tables: executive show {name} --version {v['version']}"
                   + (f" --instructor {v['instructor']}" if v["instructor"] else ""))
             return 0
-    known = [diagram_id(n, v["version"]) for n in library.diagram_names() for v in library.diagram_versions(n)]
+    known = [v["id"] for n in library.diagram_names() for v in library.diagram_versions(n)]
     raise InputError(f"unknown diagram id {args.id!r}; diagram ids in the library: "
                      + (", ".join(known[:8]) + (f" (and {len(known) - 8} more)" if len(known) > 8 else "") if known else "none"))

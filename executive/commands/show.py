@@ -92,7 +92,8 @@ def run(args) -> int:
     else:
         for name, diagram in diagrams.items():
             title = signatures.get(name, name)
-            print(f"== {title} ==" + ("" if name in signatures else f" (task{', version ' + str(version) if version else ''})"))
+            whose = f"{args.instructor}'s " if args.instructor else ""
+            print(f"== {title} ==" + ("" if name in signatures else f" (task{', ' + whose + 'version ' + str(version) if version else ''})"))
             print(diagram.show())
     return 0
 

@@ -138,15 +138,20 @@ class Library:
 
     def save_diagram(self, task: str, blob: str, *, instructor: str | None = None, kind: str = "task",
                      meta: Mapping[str, Any] | None = None) -> int:
-        """Stores a new version (never overwrites) and returns its number, 1 for the first."""
+        """Stores a new version of the diagram (task, instructor) — never overwrites — and returns its
+        number: 1 for that diagram's first, then 2, 3 …, counted apart from every other diagram's."""
         return diagrams.save(self._store, task, blob, instructor, kind, meta)
 
     def load_diagram(self, task: str, *, version: int | None = None,
                      instructor: str | None = None) -> tuple[int, str] | None:
-        """(version, blob), newest by default; None if nothing was saved under that task (and instructor)."""
+        """(version, blob) of the shared diagram, or with `instructor` of that instructor's own; the newest
+        by default. None if nothing was saved under that name; a version (or instructor) the name
+        lacks is a ValueError naming what it has."""
         return diagrams.load(self._store, task, version, instructor)
 
     def diagram_versions(self, task: str) -> list[dict[str, Any]]:
+        """Every version of every diagram of `task` in save order: {version, instructor, kind, created,
+        meta, id[, old_version]}; filter on `instructor` for one diagram's history (gapless, 1 …)."""
         return diagrams.versions(self._store, task)
 
     def diagram_names(self, kind: str | None = None) -> list[str]:

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from executive.errors import InputError
-from executive.memory.schema import FILENAME, migrate
+from executive.memory.schema import COMPAT, FILENAME, SCHEMA_VERSION, MigrationError, migrate, read_compatibly
 
 log = logging.getLogger("executive.memory")
 T = TypeVar("T")
@@ -103,6 +103,8 @@ class Store:
         self._lock = threading.RLock()
         self.on_stall: StallHook | None = None
         self.on_resume: Callable[[], None] | None = None
+        #: the file's schema version when it was opened (older than SCHEMA_VERSION only if read-only)
+        self.schema_found = SCHEMA_VERSION
         if read_only:
             self._conn = self._open_read_only()
             return
@@ -119,6 +121,14 @@ class Store:
             self._conn.execute(f"PRAGMA synchronous = {'FULL' if durable else 'NORMAL'}")
             self._conn.execute("PRAGMA foreign_keys = ON")
             migrate(self._conn)
+        except MigrationError as exc:
+            self._conn.close()
+            self._conn = None
+            reason = transient(exc.cause)
+            if reason:
+                raise LibraryUnavailable(f"library {str(self.path)!r} cannot be upgraded now: {reason}; {exc}") from exc
+            raise LibraryError(f"library {str(self.path)!r}: {exc}. Report this with the file attached;"
+                               " meanwhile an executive of the file's version can use it") from exc
         except LibraryError:
             self._conn.close()
             self._conn = None
@@ -167,13 +177,16 @@ class Store:
                 continue
             try:
                 self._check_integrity(conn)
-                conn.execute("PRAGMA query_only = ON")
                 found = conn.execute("PRAGMA user_version").fetchone()[0]
-                from executive.memory.schema import SCHEMA_VERSION
-                if found != SCHEMA_VERSION:
+                # an older schema is read through temporary views (they live outside the file, so they
+                # must exist before query_only, which forbids creating even those); the file is untouched
+                if not read_compatibly(conn, found):
                     raise LibraryError(f"read-only library {str(self.path)!r} has schema version {found}, this"
-                                       f" executive reads version {SCHEMA_VERSION}; it cannot be upgraded in place"
-                                       " while read-only")
+                                       f" executive reads version {SCHEMA_VERSION} (read-only also"
+                                       f" {', '.join(map(str, sorted(COMPAT)))}); it cannot be upgraded in place while read-only:"
+                                       " open it once where it is writable, or use an executive of its version")
+                conn.execute("PRAGMA query_only = ON")
+                self.schema_found = found
                 return conn
             except CorruptLibrary:
                 conn.close()

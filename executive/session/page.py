@@ -209,7 +209,7 @@ def rename_subtask(library, old: str, new: str) -> list[str]:
         versions = library.diagram_versions(task)
         for who in sorted({v["instructor"] for v in versions}, key=lambda x: x or ""):
             newest = max(v["version"] for v in versions if v["instructor"] == who)
-            policy = policy_from_json(library.load_diagram(task, version=newest)[1], task)
+            policy = policy_from_json(library.load_diagram(task, version=newest, instructor=who)[1], task)
             if old not in getattr(policy, "subtasks", {}):
                 continue
             policy.rename(old, new)  # ValueError when the name is taken or malformed: nothing stored yet

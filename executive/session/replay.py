@@ -382,6 +382,7 @@ class CorrectAtResult:
     changed: list[str]
     versions: dict[str, int]
     run: dict | None = None  # the new execution from that state (execute --json object + its record id)
+    diagram: str = ""  # the id `executive library` lists for the version stored (diag-hanoi@p01-v2)
 
 
 def _stack_at(policy, record: Record, number: int):
@@ -457,8 +458,9 @@ def correct_at(library: Library, rid: str, number: int, text: str, *, instructor
                                               "source": "replay"})
         save = saver(library, record.task, policy, record.instructor, source=f"correct-at {rid} {number}")
         save(record.task, None)
-        versions = {record.task: max(v["version"] for v in library.diagram_versions(record.task))}
-        result = CorrectAtResult(rid, number, canonical, wrong, list(changed), versions)
+        saved = [v for v in library.diagram_versions(record.task) if v["instructor"] == record.instructor][-1]
+        result = CorrectAtResult(rid, number, canonical, wrong, list(changed), {record.task: saved["version"]},
+                                 diagram=saved["id"])
         if run:
             session = ExecutionSession(world, policy, library, task=record.task, scenario=record.scenario or record.task,
                                        instructor=record.instructor, max_steps=max_steps,

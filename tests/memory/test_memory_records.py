@@ -130,14 +130,14 @@ def test_listing_filters_and_protocol_json(lib):
     lib.save_diagram("hanoi", "{}", instructor="p01")
     everything = lib.records()
     assert all(isinstance(r, RecordInfo) for r in everything)
-    assert [r.id for r in everything] == [a, b, c, "diag-hanoi-v1"]
+    assert [r.id for r in everything] == [a, b, c, "diag-hanoi@p01-v1"]
     assert [r.id for r in lib.records(task="hanoi", kind="demonstration")] == [a]
     assert [r.id for r in lib.records(kind="execution")] == [c]
     assert [r.id for r in lib.records(task="risotto")] == [b]
     assert everything[0].protocol_json() == {"id": a, "kind": "demonstration", "task": "hanoi",
                                              "instructor": "p01", "steps": 1, "complete": True, "failed": False}
     assert everything[1].protocol_json()["complete"] is False
-    assert everything[3].protocol_json() == {"id": "diag-hanoi-v1", "kind": "diagram", "task": "hanoi",
+    assert everything[3].protocol_json() == {"id": "diag-hanoi@p01-v1", "kind": "diagram", "task": "hanoi",
                                              "instructor": "p01", "steps": 0, "complete": True}
 
 
