@@ -80,7 +80,9 @@ def _diagram(library, args) -> int:
             found = library.load_diagram(name, version=v["version"], instructor=v["instructor"])
             assert found is not None
             if args.json:
-                say(json.dumps({"kind": "diagram", "task": name, **v, "document": json.loads(found[1])}))
+                rest = {k: x for k, x in v.items() if k not in ("id", "kind")}
+                say(json.dumps({"id": v["id"], "kind": "diagram", "task": name, "diagram_kind": v["kind"], **rest,
+                                "document": json.loads(found[1])}))
                 return 0
             when = datetime.datetime.fromtimestamp(v["created"]).strftime("%Y-%m-%d %H:%M:%S")
             who = f"instructor {v['instructor']}'s own" if v["instructor"] else "shared"

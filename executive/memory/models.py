@@ -35,7 +35,8 @@ class RecordInfo(BaseModel):
 
     def protocol_json(self) -> dict[str, Any]:
         """The subset PROTOCOL.md promises for `library --json`, plus per-kind extensions
-        (docs/protocol.md): a demonstration's `failed`, a correction's `text`/`withdrawn`/`execution`."""
+        (docs/protocol.md): a demonstration's `failed`, a correction's `text`/`withdrawn`/`execution`,
+        a diagram's `version`/`versions`/`diagram_kind`."""
         out: dict[str, Any] = {
             "id": self.id,
             "kind": self.kind,
@@ -48,6 +49,10 @@ class RecordInfo(BaseModel):
             out["failed"] = self.failed
         elif self.kind == "correction":
             out.update({k: self.summary.get(k) for k in ("text", "replaces", "execution", "withdrawn")})
+        elif self.kind == "diagram":
+            # the diagram's newest version and how many it has (equal: each diagram counts 1, 2, 3 …)
+            out.update({"version": self.summary.get("version"), "versions": self.summary.get("versions"),
+                        "diagram_kind": self.summary.get("diagram_kind")})
         return out
 
     @property

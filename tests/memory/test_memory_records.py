@@ -138,7 +138,8 @@ def test_listing_filters_and_protocol_json(lib):
                                              "instructor": "p01", "steps": 1, "complete": True, "failed": False}
     assert everything[1].protocol_json()["complete"] is False
     assert everything[3].protocol_json() == {"id": "diag-hanoi@p01-v1", "kind": "diagram", "task": "hanoi",
-                                             "instructor": "p01", "steps": 0, "complete": True}
+                                             "instructor": "p01", "steps": 0, "complete": True,
+                                             "version": 1, "versions": 1, "diagram_kind": "task"}
 
 
 def test_demonstrations_for_learning(lib):
