@@ -19,6 +19,7 @@ Targets: page ack <= 3x the raw client's, frames <= 500 ms old.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import signal
@@ -108,71 +109,148 @@ def stats(values) -> str:
     return f"{np.median(a):8.2f} {np.percentile(a, 99):8.2f} {a.max():8.2f} {len(a):5d}"
 
 
-def page_send(page, text: str, timeout: float = 60.0) -> None:
-    """Type an instruction, click Send, wait until its success is in the page's log."""
-    n = page.evaluate("document.querySelectorAll('#log li').length")
+#: installed in the page before its own script: when each click on Send happened (the event's own
+#: timeStamp, i.e. when the browser took the input, before any page code ran), when each ack entry
+#: entered the log (a MutationObserver: the entry is in the DOM), and when the frame that paints it
+#: began (the next requestAnimationFrame). Read once per round, after the page was left alone.
+PROBE = """
+localStorage.setItem('executive.tutorial.done', '1');
+window.benchProbe = { clicks: [], acks: [], mark: null };
+// the log entries after the mark (set before each action; the log drops its oldest entries past 500)
+benchProbe.after = (kind, text) => {
+  const out = [];
+  for (let li = benchProbe.mark ? benchProbe.mark.nextElementSibling : document.getElementById('log').firstElementChild;
+       li; li = li.nextElementSibling) if (li.classList.contains(kind) && li.textContent.includes(text)) out.push(li);
+  return out.length > 0;
+};
+document.addEventListener('click', (e) => {
+  if (e.target && e.target.id === 'send') benchProbe.clicks.push({ at: e.timeStamp, text: document.getElementById('instruction').value });
+}, true);
+new MutationObserver((records) => {
+  const now = performance.now();
+  for (const r of records) for (const n of r.addedNodes) {
+    if (n.nodeType !== 1 || !n.classList.contains('ack')) continue;
+    const entry = { text: n.textContent, dom: now, frame: null };
+    benchProbe.acks.push(entry);
+    requestAnimationFrame((t) => { entry.frame = performance.now(); });
+  }
+}).observe(document, { childList: true, subtree: true });
+"""
+
+#: one instruction per client in turn, each a real move (never to where the robot already is)
+CYCLE = ("move to left peg", "move to middle peg", "move to right peg", "move to middle peg")
+
+
+def mark(page) -> None:
+    page.evaluate("benchProbe.mark = document.getElementById('log').lastElementChild")
+
+
+def wait_success(page, text: str, timeout: float = 60.0) -> None:
+    """Until the page's log shows `text: success` after the mark; polled, after the timed part."""
+    page.wait_for_function("t => benchProbe.after('success', t + ': success')", arg=text,
+                           timeout=timeout * 1000, polling=50)
+
+
+def page_quiet(page, send_box: dict, text: str) -> tuple[float, float]:
+    """A click as a person makes it, the page left alone while it is answered.
+
+    One real input event through Chromium's input pipeline (mouse down/up on Send's centre, via CDP
+    Input.dispatchMouseEvent: no actionability checks, scrolling or waits), then nothing from
+    Playwright until the outcome is in: the page's own clocks say when the click happened and when
+    its ack was in the DOM and in a frame. Returns (click -> ack in the DOM, click -> ack's frame) in s."""
+    mark(page)
     page.fill("#instruction", text)
+    clicks = page.evaluate("benchProbe.clicks.length")
+    page.mouse.click(send_box["x"] + send_box["width"] / 2, send_box["y"] + send_box["height"] / 2)
+    time.sleep(0.15)  # quiet: no CDP traffic while the ack travels
+    wait_success(page, text)
+    click, ack = page.evaluate(
+        "([k, t]) => [benchProbe.clicks[k], benchProbe.acks.filter(a => a.text.includes(t)).pop()]", [clicks, text])
+    assert click is not None and click["text"] == text, click
+    assert ack is not None and ack["dom"] > click["at"] and ack["frame"] is not None, (click, ack)
+    return (ack["dom"] - click["at"]) / 1e3, (ack["frame"] - click["at"]) / 1e3
+
+
+def page_driven(page, text: str) -> float:
+    """Playwright's own figure: from calling `page.click('#send')` (actionability checks, scrolling into
+    view, the input events, its waits) until `wait_for_function` (polling every animation frame over
+    CDP) sees the ack in the log; seconds, timed in this process."""
+    mark(page)
+    page.fill("#instruction", text)
+    t0 = time.perf_counter()
     page.click("#send")
-    page.wait_for_function(
-        "([n, t]) => [...document.querySelectorAll('#log li')].slice(n).some(li => li.textContent.includes(t + ': success'))",
-        arg=[n, text], timeout=timeout * 1000)
+    page.wait_for_function("t => benchProbe.after('ack', t)", arg=text, polling="raf")
+    took = time.perf_counter() - t0
+    wait_success(page, text)
+    return took
 
 
-def latency(n: int, browser) -> tuple[list[float], list[float]]:
+class WsClient:
+    """A plain WebSocket client of the page server (no browser): what the server's hop costs alone."""
+
+    def __init__(self, ws) -> None:
+        self.ws = ws
+        self.rid = 0
+
+    def instruct(self, text: str) -> float:
+        self.rid += 1
+        t0, acks, done, ref = time.perf_counter(), {}, set(), None
+        self.ws.send(json.dumps({"op": "send", "kind": "instruction", "rid": self.rid,
+                                 "body": {"text": text, "instructor": "bench"}}))
+        deadline = t0 + 60
+        while time.perf_counter() < deadline:
+            raw = self.ws.recv(timeout=60)
+            if isinstance(raw, bytes):  # a camera frame
+                continue
+            m = json.loads(raw)
+            if m["type"] == "feedback" and m["msg"]["kind"] == "ack":
+                acks.setdefault(m["msg"]["ref"], time.perf_counter() - t0)
+            elif m["type"] == "feedback" and m["msg"]["kind"] in ("success", "error"):
+                done.add(m["msg"]["ref"])  # may come before the verdict's reply: the robot is fast at speed 0
+            elif m["type"] == "reply" and m["rid"] == self.rid:
+                assert m["reply"]["ok"], m["reply"]
+                ref = m["reply"]["id"]
+            if ref is not None and ref in done:
+                return acks[ref]
+        raise TimeoutError(f"no outcome of {text!r} through the page server within 60 s")
+
+
+def latency(n: int, browser) -> dict[str, list[float]]:
+    """Four clients of one daemon, interleaved round by round (same daemon state, load and moves)."""
     lib = tempfile.mkdtemp(prefix="bench-gui-")
     robot = Robot(lib, speed=0.0)
+    out: dict[str, list[float]] = {"dom": [], "frame": [], "driven": [], "raw": [], "ws": []}
+    from websockets.sync.client import connect
+
+    stack = contextlib.ExitStack()
     try:
-        page = browser.new_context().new_page()
-        page.add_init_script("localStorage.setItem('executive.tutorial.done','1'); localStorage.setItem('executive.mute','1');")
+        page = browser.new_context().new_page()  # sound on, as a person has it (the cues are part of the cost)
+        page.add_init_script(PROBE)
         page.goto(robot.url)
         page.wait_for_function("document.getElementById('conn').classList.contains('up')")
         page.fill("#instructor", "bench")
-        raw = []
-        for i in range(n):  # interleaved: the same daemon state, load and instructions for both
-            time.sleep(SETTLE)
-            page_send(page, PAIR[i % 2])
-            time.sleep(SETTLE)
-            raw.append(robot.instruct("move to middle peg"))  # another text: the page waits on its own
-        shown = [t / 1e3 for t in page.evaluate("executivePage.ackTimes")]
-        return shown, raw
-    finally:
-        robot.close()
-
-
-def ws_client(n: int) -> list[float]:
-    """A plain WebSocket client of the page server (no browser): what the server's hop costs alone."""
-    import asyncio
-
-    import websockets
-
-    lib = tempfile.mkdtemp(prefix="bench-gui-")
-    robot = Robot(lib, speed=0.0)
-
-    async def run() -> list[float]:
-        out = []
-        async with websockets.connect(robot.url.replace("http", "ws") + "ws", max_size=None) as ws:
-            for i in range(n):
-                await asyncio.sleep(SETTLE)
-                t0, acks, ref = time.perf_counter(), {}, None
-                await ws.send(json.dumps({"op": "send", "kind": "instruction", "rid": i,
-                                          "body": {"text": PAIR[i % 2], "instructor": "bench"}}))
-                while True:
-                    raw = await ws.recv()
-                    if isinstance(raw, bytes):
-                        continue
-                    m = json.loads(raw)
-                    if m["type"] == "feedback" and m["msg"]["kind"] == "ack":
-                        acks[m["msg"]["ref"]] = time.perf_counter() - t0
-                    elif m["type"] == "reply" and m["rid"] == i:
-                        ref = m["reply"]["id"]
-                    if m["type"] == "feedback" and m["msg"]["kind"] == "success" and m["msg"]["ref"] == ref:
-                        out.append(acks[ref])
-                        break
+        send_box = page.locator("#send").bounding_box()
+        ws = WsClient(stack.enter_context(connect(robot.url.replace("http", "ws") + "ws", max_size=None,
+                                                  compression=None)))
+        k = 0
+        for _ in range(n):
+            for client in ("page", "raw", "ws", "driven"):
+                text = CYCLE[k % len(CYCLE)]
+                k += 1
+                time.sleep(SETTLE)
+                if client == "page":
+                    dom, frame = page_quiet(page, send_box, text)
+                    out["dom"].append(dom)
+                    out["frame"].append(frame)
+                elif client == "raw":
+                    out["raw"].append(robot.instruct(text))
+                elif client == "ws":
+                    out["ws"].append(ws.instruct(text))
+                else:
+                    out["driven"].append(page_driven(page, text))
         return out
-
-    try:
-        return asyncio.run(run())
     finally:
+        stack.close()
         robot.close()
 
 
@@ -224,25 +302,31 @@ def main() -> None:
         sys.exit(f"{CHROMIUM} is missing: apt-get install -y chromium")
     from playwright.sync_api import sync_playwright
 
+    load0 = os.getloadavg()[0]
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
         try:
-            shown, raw = latency(args.n, browser)
+            lat = latency(args.n, browser)
             ages, raw_ages, render = frame_ages(args.seconds, browser)
         finally:
             browser.close()
-    via_server = ws_client(args.n)  # outside Playwright's event loop
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (other work on the machine shows in p99)")
-    print(f"{'row':<44} {'median':>8} {'p99':>8} {'max':>8} {'n':>5}   (ms)")
-    print(f"{'page click -> ack shown (Chromium)':<44} {stats(shown)}")
-    print(f"{'raw Zenoh client instruction -> ack':<44} {stats(raw)}")
-    print(f"{'WebSocket client via the page server -> ack':<44} {stats(via_server)}   (the server's hop, no browser)")
-    ratio = np.median(shown) / np.median(raw)
-    print(f"{'  page / raw (median)':<44} {ratio:8.2f}   target <= 3  {'ok' if ratio <= 3 else 'MISSED'}")
-    print(f"{'camera frame age, shown in the page':<44} {stats(ages)}   target <= 500 ms "
+    load1 = os.getloadavg()[0]
+    print(f"load average {load0:.1f} at the start, {load1:.1f} after the latency and camera rows, on {os.cpu_count()} cores"
+          " (other work on the machine shows in p99)")
+    print(f"{'row':<52} {'median':>8} {'p99':>8} {'max':>8} {'n':>5}   (ms)")
+    rows = [("raw Zenoh client: instruction -> ack", lat["raw"], ""),
+            ("page: click -> ack in the DOM (Chromium)", lat["dom"], "the acceptance figure"),
+            ("page: click -> ack's frame (Chromium)", lat["frame"], "+ the next animation frame"),
+            ("WebSocket client via the page server -> ack", lat["ws"], "the server's hop, no browser"),
+            ("Playwright click() -> wait_for_function sees ack", lat["driven"], "Playwright's own overhead included")]
+    for name, values, note in rows:
+        print(f"{name:<52} {stats(values)}   {note}")
+    ratio = np.median(lat["dom"]) / np.median(lat["raw"])
+    print(f"{'  page (DOM) / raw, medians':<52} {ratio:8.2f}   target <= 3  {'ok' if ratio <= 3 else 'MISSED'}")
+    print(f"{'camera frame age, shown in the page':<52} {stats(ages)}   target <= 500 ms "
           f"{'ok' if ages and max(ages) <= 0.5 else 'MISSED (max)'}")
-    print(f"{'camera frame age, raw Zenoh subscriber':<44} {stats(raw_ages)}")
-    print(f"{'frames per second while moving (page)':<44} {len(ages) / args.seconds:8.2f}")
+    print(f"{'camera frame age, raw Zenoh subscriber':<52} {stats(raw_ages)}")
+    print(f"{'frames per second while moving (page)':<52} {len(ages) / args.seconds:8.2f}")
     print(f"daemon render + PNG per frame: median {render['median_ms']} ms, max {render['max_ms']} ms"
           f" over the last {render['frames']} frames")
     print(f"\n{'motion script (' + str(args.moves) + ' moves)':<34} {'camera on':>10} {'camera off':>11} {'slower':>8}")

@@ -203,6 +203,35 @@ def test_tutorial_on_first_visit_only(robot, browser):
     context.close()
 
 
+def test_sound_cues_are_made_ready_before_the_first_ack(robot, browser):
+    """With sound on, the page's AudioContext exists before any cue plays, and only one is made.
+
+    Making the first AudioContext takes ~100 ms of the main thread in headless Chromium (the audio
+    service starts); the page used to make it inside the first ack's handler, so the first
+    instruction's ack entered the log that much later (bench/gui.py's max). Now it is made while the
+    page is idle after loading."""
+    _daemon, server = robot
+    context = browser.new_context()
+    context.add_init_script("""
+      localStorage.setItem('executive.tutorial.done', '1');
+      window.audioMade = [];
+      const Real = window.AudioContext;
+      window.AudioContext = function (...args) { audioMade.push(performance.now()); return new Real(...args); };
+      window.firstAck = null;
+      new MutationObserver(() => {
+        if (firstAck === null && document.querySelector('#log li.ack')) firstAck = performance.now();
+      }).observe(document, { childList: true, subtree: true });
+    """)
+    page = context.new_page()
+    page.goto(server.url)
+    assert page.get_by_role("switch", name="Sound on").get_attribute("aria-checked") == "true"
+    page.wait_for_function("audioMade.length > 0", timeout=10_000)  # no cue has played yet
+    assert "SUCCESS" in send_and_wait(page, "move to", "blue disk")
+    made, first_ack = page.evaluate("[audioMade, firstAck]")
+    assert first_ack is not None and len(made) == 1 and made[0] < first_ack, (made, first_ack)
+    context.close()
+
+
 BOXES_JS = """() => {
   const out = [];
   const vw = document.documentElement.clientWidth;

@@ -9,8 +9,7 @@ const page = {
   ws: null, rid: 0, pending: new Map(), vocab: null, state: null, mode: "idle",
   builder: { verb: null, words: [], answer: null }, refs: new Map(), help: null,
   lastRefusal: null, progressRows: new Map(),
-  // measurements bench/gui.py reads (click → ack shown; camera frame age when shown)
-  sentAt: new Map(), ackShownAt: new Map(), ackTimes: [], frames: [],
+  frames: [],  // camera frames shown: their age when shown (tests and bench/gui.py read it)
 };
 window.executivePage = page;
 
@@ -59,12 +58,8 @@ const ask = (name, body = {}) => request("ask", "name", name, body);
 
 /** Send one command; a refusal is logged with the daemon's reason. Resolves to the verdict. */
 async function command(kind, body, what) {
-  const t0 = performance.now();
   const verdict = await request("send", "kind", kind, body);
-  if (verdict.ok && verdict.id) {
-    const shown = page.ackShownAt.get(verdict.id);
-    if (shown !== undefined) page.ackTimes.push(shown - t0); else page.sentAt.set(verdict.id, t0);
-  } else if (!verdict.ok) {
+  if (!verdict.ok) {
     page.lastRefusal = { text: body.text || what, at: Date.now() };
     addEntry("error", "refused", `${what}: ${verdict.error}`);
     cue("error");
@@ -165,12 +160,14 @@ async function sendInstruction() {
     cue("error");
     return;
   }
-  const who = instructor();
   const kind = page.mode === "autonomous" ? "correction" : "instruction";
+  // send first, tidy up after: the instruction leaves in the click's own task, before any DOM work
+  const verdict = command(kind, { text, instructor: instructor() }, text);
+  clearTimeout(completeTimer);  // a completion pending for the sent text would only ask the daemon in vain
   page.builder = { verb: null, words: [], answer: null };
   $("instruction").value = "";
   renderBuilder();
-  await command(kind, { text, instructor: who }, text);
+  await verdict;
 }
 
 function instructor() {
@@ -256,10 +253,6 @@ function onFeedback(msg, live) {
   if (["success", "error", "done"].includes(msg.kind) && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).remove();  // the running line was transient: ack, then the outcome
     page.progressRows.delete(msg.ref);
-  }
-  if (msg.kind === "ack" && msg.ref) {
-    const t0 = page.sentAt.get(msg.ref), now = performance.now();
-    if (t0 !== undefined) { page.ackTimes.push(now - t0); page.sentAt.delete(msg.ref); } else page.ackShownAt.set(msg.ref, now);
   }
   if (!live) return;
   if (msg.kind !== "progress") cue(msg.kind);
@@ -462,24 +455,42 @@ function libraryRow(sub) {
 }
 
 // ---------------------------------------------------------------- sound cues (seed 5.4.1.2), Web Audio
-let audio = null;
+let audio = null;  // the AudioContext; false when the browser has none
 function muted() { return localStorage.getItem(LS.mute) === "1"; }
+/** The AudioContext, made ahead of the first cue: making one takes ~100 ms of the main thread the first
+ * time (measured in headless Chromium; the audio service starts), which would otherwise delay the first
+ * ack's entry in the log. Browsers may start it suspended until a gesture; `resume` then unlocks it. */
+function audioContext() {
+  if (audio === null) {
+    try { audio = new (window.AudioContext || window.webkitAudioContext)(); } catch (e) { audio = false; }
+  }
+  return audio;
+}
+function prepareAudio() {
+  if (muted()) return;
+  (window.requestIdleCallback || ((f) => setTimeout(f, 200)))(() => audioContext());
+  const unlock = () => { const a = audioContext(); if (a && a.state === "suspended") a.resume(); };
+  document.addEventListener("pointerdown", unlock, { capture: true, once: true });
+  document.addEventListener("keydown", unlock, { capture: true, once: true });
+}
 function cue(kind) {
   if (muted()) return;
   const tones = { ack: [[660, 0.07]], success: [[523, 0.09], [784, 0.14]], done: [[523, 0.09], [659, 0.09], [784, 0.18]],
     error: [[196, 0.3, "sawtooth"]], help: [[880, 0.1], [660, 0.1], [880, 0.16]], suggestions: [[740, 0.08], [988, 0.1]],
     learned: [[600, 0.06], [900, 0.08]] }[kind];
   if (!tones) return;
+  const ctx = audioContext();
+  if (!ctx) return;  // no audio device: the log still shows every cue
   try {
-    audio = audio || new (window.AudioContext || window.webkitAudioContext)();
-    let t = audio.currentTime + 0.01;
+    if (ctx.state === "suspended") ctx.resume();
+    let t = ctx.currentTime + 0.01;
     for (const [freq, dur, type] of tones) {
-      const osc = audio.createOscillator(), gain = audio.createGain();
+      const osc = ctx.createOscillator(), gain = ctx.createGain();
       osc.type = type || "sine"; osc.frequency.value = freq;
       gain.gain.setValueAtTime(0.0001, t);
       gain.gain.exponentialRampToValueAtTime(0.18, t + 0.01);
       gain.gain.exponentialRampToValueAtTime(0.0001, t + dur);
-      osc.connect(gain).connect(audio.destination);
+      osc.connect(gain).connect(ctx.destination);
       osc.start(t); osc.stop(t + dur + 0.02);
       t += dur + 0.03;
     }
@@ -585,6 +596,7 @@ function wire() {
   $("tut-next").addEventListener("click", () => (tutStep === TUTORIAL.length - 1 ? closeTutorial() : showTutorial(tutStep + 1)));
   $("tut-skip").addEventListener("click", closeTutorial);
   renderSound();
+  prepareAudio();
   renderBuilder();
   watchLogScroll();
   if (localStorage.getItem(LS.tutorial) !== "1") showTutorial(0);
