@@ -164,6 +164,11 @@ def page_quiet(page, send_box: dict, text: str) -> tuple[float, float]:
     page.mouse.click(send_box["x"] + send_box["width"] / 2, send_box["y"] + send_box["height"] / 2)
     time.sleep(0.15)  # quiet: no CDP traffic while the ack travels
     wait_success(page, text)
+    return page_clocks(page, clicks, text)
+
+
+def page_clocks(page, clicks: int, text: str) -> tuple[float, float]:
+    """The page's own clocks for click number `clicks`: (click -> ack in the DOM, -> ack's frame), s."""
     click, ack = page.evaluate(
         "([k, t]) => [benchProbe.clicks[k], benchProbe.acks.filter(a => a.text.includes(t)).pop()]", [clicks, text])
     assert click is not None and click["text"] == text, click
@@ -171,18 +176,20 @@ def page_quiet(page, send_box: dict, text: str) -> tuple[float, float]:
     return (ack["dom"] - click["at"]) / 1e3, (ack["frame"] - click["at"]) / 1e3
 
 
-def page_driven(page, text: str) -> float:
+def page_driven(page, text: str) -> tuple[float, float]:
     """Playwright's own figure: from calling `page.click('#send')` (actionability checks, scrolling into
-    view, the input events, its waits) until `wait_for_function` (polling every animation frame over
-    CDP) sees the ack in the log; seconds, timed in this process."""
+    view, the input events, its waits) until `wait_for_function` (polling in the page every animation
+    frame) sees the ack in the log, timed in this process; and the page's own click -> ack in the DOM
+    for the same click, which shows what Playwright's activity meanwhile costs the page (s, s)."""
     mark(page)
     page.fill("#instruction", text)
+    clicks = page.evaluate("benchProbe.clicks.length")
     t0 = time.perf_counter()
     page.click("#send")
     page.wait_for_function("t => benchProbe.after('ack', t)", arg=text, polling="raf")
     took = time.perf_counter() - t0
     wait_success(page, text)
-    return took
+    return took, page_clocks(page, clicks, text)[0]
 
 
 class WsClient:
@@ -215,11 +222,11 @@ class WsClient:
         raise TimeoutError(f"no outcome of {text!r} through the page server within 60 s")
 
 
-def latency(n: int, browser) -> dict[str, list[float]]:
+def latency(n: int, browser, speed: float = 0.0) -> dict[str, list[float]]:
     """Four clients of one daemon, interleaved round by round (same daemon state, load and moves)."""
     lib = tempfile.mkdtemp(prefix="bench-gui-")
-    robot = Robot(lib, speed=0.0)
-    out: dict[str, list[float]] = {"dom": [], "frame": [], "driven": [], "raw": [], "ws": []}
+    robot = Robot(lib, speed=speed)
+    out: dict[str, list[float]] = {"dom": [], "frame": [], "driven": [], "driven_dom": [], "raw": [], "ws": []}
     from websockets.sync.client import connect
 
     stack = contextlib.ExitStack()
@@ -247,7 +254,9 @@ def latency(n: int, browser) -> dict[str, list[float]]:
                 elif client == "ws":
                     out["ws"].append(ws.instruct(text))
                 else:
-                    out["driven"].append(page_driven(page, text))
+                    took, dom = page_driven(page, text)
+                    out["driven"].append(took)
+                    out["driven_dom"].append(dom)
         return out
     finally:
         stack.close()
@@ -318,7 +327,8 @@ def main() -> None:
             ("page: click -> ack in the DOM (Chromium)", lat["dom"], "the acceptance figure"),
             ("page: click -> ack's frame (Chromium)", lat["frame"], "+ the next animation frame"),
             ("WebSocket client via the page server -> ack", lat["ws"], "the server's hop, no browser"),
-            ("Playwright click() -> wait_for_function sees ack", lat["driven"], "Playwright's own overhead included")]
+            ("Playwright click() -> wait_for_function sees ack", lat["driven"], "Playwright's own overhead included"),
+            ("  same clicks, page clocks: click -> ack in DOM", lat["driven_dom"], "while Playwright polls the page")]
     for name, values, note in rows:
         print(f"{name:<52} {stats(values)}   {note}")
     ratio = np.median(lat["dom"]) / np.median(lat["raw"])

@@ -5,7 +5,8 @@ Why a server between the browser and Zenoh: browsers speak neither Zenoh nor its
 Zenoh session for any number of pages keeps the robot's network small. The server adds nothing to
 the protocol: every button the page has becomes exactly one public query (`instruction`, `correction`,
 `interrupt`, `demonstration`, `execute`, or the data queries `vocabulary`, `choices`, `view`,
-`library`), and every feedback, state and camera publication is passed on to every page, in order.
+`library`), and every feedback, state and camera publication is passed on to every page, in order
+(a state equal to the one before it is not repeated).
 
 WebSocket messages (JSON text unless said otherwise):
   server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "history": [feedback...]}`,
@@ -65,8 +66,8 @@ class _Page:
                 frame, self.frame = self.frame, None
                 await self.ws.send_bytes(frame)
 
-    def text(self, msg: dict) -> None:
-        self.out.put_nowait(json.dumps(msg))
+    def text(self, msg: dict | str) -> None:
+        self.out.put_nowait(msg if isinstance(msg, str) else json.dumps(msg))
         self.wake.set()
 
     def image(self, frame: bytes) -> None:
@@ -149,6 +150,8 @@ class Bridge:
             self._all({"type": "vocabulary", "vocabulary": vocab})
 
     def _on_state(self, msg: dict) -> None:
+        if msg == self.state:  # the daemon repeats an unchanged state (about every other one while moving)
+            return             # nothing for a page to draw: not passing it on spares every page the work
         self.state = msg
         self._all({"type": "state", "msg": msg})
 
@@ -158,8 +161,9 @@ class Bridge:
             page.image(frame)
 
     def _all(self, msg: dict) -> None:
+        text = json.dumps(msg)  # encoded once for every page
         for page in self.pages:
-            page.text(msg)
+            page.text(text)
 
     # -- pages → Zenoh ----------------------------------------------------------------------------------
     async def send(self, kind: str, body: dict) -> dict:

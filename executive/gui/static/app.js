@@ -85,6 +85,7 @@ function onHello(msg) {
 // ---------------------------------------------------------------- vocabulary, builder
 function setVocabulary(v) {
   page.vocab = v;
+  page.placesKey = null;  // the places panel sorts by the vocabulary's objects: draw it again
   $("title").textContent = `Teach the robot: ${v.scenario}`;
   const verbs = $("verbs");
   verbs.textContent = "";
@@ -342,7 +343,8 @@ function onState(msg) {
   $("robot-at").textContent = s.robot ?? "–";
   $("left-gripper").textContent = s["left gripper"] ?? "–";
   $("right-gripper").textContent = s["right gripper"] ?? "–";
-  renderPlaces(s);
+  const key = JSON.stringify(s);  // most states only change what is running: the lists stay as they are
+  if (key !== page.placesKey) { page.placesKey = key; renderPlaces(s); }
   $("undo").disabled = $("finish").disabled = !(msg.mode === "teach" || (msg.mode === "paused" && prevMode === "teach"));
   $("pause").disabled = msg.mode === "paused";
   $("resume").disabled = msg.mode !== "paused";
