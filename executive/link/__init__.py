@@ -13,7 +13,7 @@ _LAZY = {
     **dict.fromkeys(("MAX_PAYLOAD", "CorrectionRequest", "DemonstrationRequest", "ExecuteRequest", "Feedback",
                      "InstructionRequest", "InterruptRequest", "RequestError", "StatePublication", "Verdict",
                      "parse_request"), "executive.link.messages"),
-    **dict.fromkeys(("LinkError", "LinkServer"), "executive.link.server"),
+    **dict.fromkeys(("LinkError", "LinkServer", "Pending"), "executive.link.server"),
     "ShutdownSignals": "executive.link.shutdown",
 }
 
@@ -29,6 +29,6 @@ def __getattr__(name: str):
 __all__ = [
     "COMMANDS", "DEFAULT_ENDPOINT", "DEFAULT_ROBOT", "MAX_PAYLOAD", "ConfigError", "CorrectionRequest",
     "DemonstrationRequest", "ExecuteRequest", "Feedback", "InstructionRequest", "InterruptRequest", "Keys",
-    "LinkClient", "LinkError", "LinkServer", "NoReply", "QUERIES", "RequestError", "ShutdownSignals", "StatePublication", "Subscription",
+    "LinkClient", "LinkError", "LinkServer", "NoReply", "Pending", "QUERIES", "RequestError", "ShutdownSignals", "StatePublication", "Subscription",
     "Verdict", "add_arguments", "config_from_args", "keys", "make_config", "parse_request",
 ]

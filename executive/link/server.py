@@ -3,6 +3,12 @@
 The handler runs in Zenoh's callback thread, so it must only validate and enqueue; the tree does the
 work and reports through `publish_feedback`. Whatever happens inside a callback, the query gets
 exactly one verdict — a caller must never wait for its timeout because the daemon tripped.
+
+A server whose commands are decided by another thread (the daemon's main thread, which owns the
+world) passes `submit` instead of a handler: the callback validates the request, hands a `Pending`
+to `submit` and returns, and the deciding thread answers the query itself. Waiting in the callback
+for that thread instead costs a second thread wake-up and GIL hand-off per command (~0.1–0.2 ms of
+a ~0.2 ms Zenoh round trip, measured with bench/link.py).
 """
 
 from __future__ import annotations
@@ -25,6 +31,8 @@ from executive.link.messages import Feedback, Request, RequestError, StatePublic
 log = logging.getLogger("executive.link")
 
 Handler = Callable[[str, Request], Verdict]
+#: takes a validated command to be decided elsewhere; must return at once (it runs in Zenoh's thread)
+Submitter = Callable[["Pending"], None]
 #: a data query's answerer: the request's JSON (None when the query has no payload) → a JSON-able answer
 Answerer = Callable[[Any], Any]
 _JSON = zenoh.Encoding.APPLICATION_JSON
@@ -36,15 +44,73 @@ class LinkError(RuntimeError):
     """The link could not be set up (e.g. the listen port is taken); the message says which."""
 
 
-class LinkServer:
-    """Serves one robot's Zenoh interface until `close()`; the liveliness token means "ready"."""
+class Pending:
+    """One valid command waiting for its verdict, answered exactly once from whichever thread decides it.
 
-    def __init__(self, robot: str, config: zenoh.Config, handler: Handler, *,
-                 queries: Mapping[str, Answerer] | None = None) -> None:
+    The decider calls `claim()` before acting on it and `answer(verdict)` when done. A command nobody
+    claimed within the server's `verdict_timeout` is refused by the server's watchdog ("did not
+    answer"), and a later `claim()` then returns False, so the decider skips it: the caller was told
+    it was not carried out, and it is not (nothing half-applied, no verdict contradicting what happened).
+    """
+
+    __slots__ = ("kind", "request", "received", "_server", "_query", "_key", "_lock", "_state", "deadline")
+
+    def __init__(self, server: "LinkServer", kind: str, request: Request, query: zenoh.Query, key: str,
+                 timeout: float) -> None:
+        self.kind = kind
+        self.request = request
+        self.received = time.perf_counter()
+        self.deadline = time.monotonic() + timeout
+        self._server = server
+        self._query = query
+        self._key = key
+        self._lock = threading.Lock()
+        self._state = "waiting"  # -> "claimed" -> "answered", or "waiting" -> "answered" (timed out / closed)
+
+    def claim(self) -> bool:
+        """True once, for the one decider; False if the command was already answered (timed out, closed)."""
+        with self._lock:
+            if self._state != "waiting":
+                return False
+            self._state = "claimed"
+            return True
+
+    @property
+    def answered(self) -> bool:
+        return self._state == "answered"
+
+    def answer(self, verdict: Verdict) -> bool:
+        """Reply with `verdict` and finish the query; False (and nothing sent) if it was answered before."""
+        with self._lock:
+            if self._state == "answered":
+                return False
+            self._state = "answered"
+        self._server._finish(self, verdict)
+        return True
+
+
+class LinkServer:
+    """Serves one robot's Zenoh interface until `close()`; the liveliness token means "ready".
+
+    Commands go either to `handler(kind, request) -> Verdict`, called in Zenoh's callback thread, or
+    (with `submit`) to `submit(pending)`, which queues a `Pending` for another thread to answer."""
+
+    def __init__(self, robot: str, config: zenoh.Config, handler: Handler | None = None, *,
+                 queries: Mapping[str, Answerer] | None = None, submit: Submitter | None = None,
+                 verdict_timeout: float = 20.0) -> None:
+        if (handler is None) == (submit is None):
+            raise TypeError("LinkServer needs exactly one of handler (answers in Zenoh's thread) and submit"
+                            " (another thread answers each Pending)")
         self.keys = Keys(robot)
         for name in queries or {}:
             self.keys.query(name)  # an unknown query name fails here, naming the valid ones
         self._handler = handler
+        self._submit = submit
+        self.verdict_timeout = verdict_timeout
+        self._pending: dict[int, Pending] = {}  # submitted, not yet answered (for the watchdog and close)
+        self._pending_lock = threading.Lock()
+        self._watchdog: threading.Thread | None = None
+        self._wake = threading.Event()
         self._feedback_lock = threading.Lock()
         self._state_lock = threading.Lock()
         self._count_lock = threading.Lock()
@@ -90,6 +156,9 @@ class LinkServer:
             raise
 
     def _callback(self, kind: str) -> Callable[[zenoh.Query], None]:
+        if self._submit is not None:
+            return self._submit_callback(kind)
+
         def on_query(query: zenoh.Query) -> None:
             try:
                 with query:
@@ -99,6 +168,91 @@ class LinkServer:
             except Exception:  # an exception escaping here would be lost inside Zenoh's thread
                 log.exception("replying to a %s query failed", kind)
         return on_query
+
+    def _submit_callback(self, kind: str) -> Callable[[zenoh.Query], None]:
+        """Validate here, decide elsewhere: invalid requests are refused at once; a valid one becomes a
+        Pending that the deciding thread answers (the query stays open until then)."""
+        def on_query(query: zenoh.Query) -> None:
+            try:
+                key = str(query.key_expr)
+                payload = query.payload.to_bytes() if query.payload is not None else b""
+                try:
+                    request = self._bind_instructor(kind, key, parse_request(kind, payload))
+                except RequestError as exc:
+                    self._count("invalid")
+                    self._reply(query, key, Verdict.reject(str(exc)))
+                    return
+                pending = Pending(self, kind, request, query, key, self.verdict_timeout)
+                with self._pending_lock:
+                    closed = self._closed
+                    if not closed:
+                        self._pending[id(pending)] = pending
+                        if self._watchdog is None:
+                            self._watchdog = threading.Thread(target=self._watch, name="link-verdict-watchdog",
+                                                              daemon=True)
+                            self._watchdog.start()
+                if closed:
+                    pending.answer(Verdict.reject("the daemon is shutting down"))
+                    return
+                try:
+                    self._submit(pending)  # type: ignore[misc]
+                except Exception as exc:
+                    log.exception("submitting the %s failed", kind)
+                    if pending.claim():
+                        self._count("failed")
+                        pending.answer(Verdict.reject(
+                            f"internal error while handling the {kind}: {type(exc).__name__}: {exc}"))
+            except Exception as exc:  # an exception escaping here would be lost inside Zenoh's thread
+                log.exception("taking a %s query failed", kind)
+                self._count("failed")
+                try:
+                    self._reply(query, str(query.key_expr), Verdict.reject(
+                        f"internal error while taking the {kind}: {type(exc).__name__}: {exc}"))
+                except Exception:
+                    log.debug("replying after a failure failed", exc_info=True)
+        return on_query
+
+    def _reply(self, query: zenoh.Query, key: str, verdict: Verdict) -> None:
+        try:
+            query.reply(_concrete(key), verdict.to_bytes(), encoding=_JSON)
+        finally:
+            query.drop()  # the final reply: the caller's get ends now, not at its timeout
+
+    def _finish(self, pending: Pending, verdict: Verdict) -> None:
+        """Send a Pending's verdict (any thread) and forget it."""
+        with self._pending_lock:
+            self._pending.pop(id(pending), None)
+        if not isinstance(verdict, Verdict):
+            log.error("the %s was answered with %r, not a Verdict", pending.kind, verdict)
+            self._count("failed")
+            verdict = Verdict.reject(f"internal error while handling the {pending.kind}: no verdict")
+        else:
+            self._count("accepted" if verdict.ok else "refused")
+        took = time.perf_counter() - pending.received
+        if took > SLOW_HANDLER:
+            log.debug("the %s waited %.1f ms for its verdict", pending.kind, took * 1e3)
+        try:
+            self._reply(pending._query, pending._key, verdict)
+        except Exception:
+            log.exception("replying to a %s query failed", pending.kind)
+
+    def _watch(self) -> None:
+        """Refuse commands nobody claimed within verdict_timeout (the decider is stuck), once a second."""
+        while not self._closed:
+            self._wake.wait(1.0)
+            now = time.monotonic()
+            with self._pending_lock:
+                late = [p for p in self._pending.values() if p.deadline <= now]
+            for p in late:
+                if p.claim():  # not taken yet: it never will be, the caller is told so
+                    self._count("failed")
+                    p.answer(Verdict.reject(f"the daemon did not answer the {p.kind} within"
+                                            f" {self.verdict_timeout:.0f} s; it was not carried out"))
+
+    def pending(self) -> int:
+        """Commands submitted and not answered yet."""
+        with self._pending_lock:
+            return len(self._pending)
 
     def _answer_callback(self, name: str, answer: Answerer) -> Callable[[zenoh.Query], None]:
         """Data queries answer with `{"ok": true, ...answer}` or `{"ok": false, "error": ...}`, exactly once."""
@@ -215,10 +369,15 @@ class LinkServer:
 
     def close(self) -> None:
         """Withdraw the token first (clients learn at once), then everything else; idempotent."""
-        with self._feedback_lock, self._state_lock:
+        with self._feedback_lock, self._state_lock, self._pending_lock:
             if self._closed:
                 return
             self._closed = True
+            waiting = list(self._pending.values())
+        self._wake.set()
+        for pending in waiting:  # callers still waiting get an answer; a claimed one is its decider's to answer
+            if pending.claim():
+                pending.answer(Verdict.reject("the daemon is shutting down"))
         for entity in (self._token, *self._queryables, self._feedback, self._state, self._camera):
             try:
                 entity.undeclare()

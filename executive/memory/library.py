@@ -7,7 +7,7 @@ so callers see one object with one lock and one file, whatever the tables look l
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -76,8 +76,12 @@ class Library:
         """Help requests, corrections, interrupts: returns {seq, kind, at, step_count, data} as stored."""
         return records.add_event(self._store, rid, kind, data)
 
-    def finish(self, rid: str, summary: Mapping[str, Any] | None = None) -> None:
-        records.finish(self._store, rid, summary)
+    def finish(self, rid: str, summary: Mapping[str, Any] | None = None, *,
+               steps: Sequence[Step | Mapping[str, Any]] = (),
+               events: Sequence[tuple[str, Mapping[str, Any] | None]] = ()) -> None:
+        """Mark the record complete; its closing `steps` and `(kind, data)` events go in the same
+        transaction, so a finish that fails stores nothing and one that is retried stores them once."""
+        records.finish(self._store, rid, summary, steps, events)
 
     def records(self, task: str | None = None, kind: str | None = None) -> list[RecordInfo]:
         """Every record, one row per (diagram, instructor) and one per correction, oldest first."""

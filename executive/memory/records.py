@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import sqlite3
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from executive.memory.errors import choose, unknown
@@ -89,19 +89,27 @@ def _next_position(conn: sqlite3.Connection, rid: str) -> int:
     return 0 if pos is None else pos + 1
 
 
-def append_step(store: Store, rid: str, step: Step | Mapping[str, Any]) -> int:
+def _as_step(step: Step | Mapping[str, Any]) -> Step:
     if not isinstance(step, Step):
         if not isinstance(step, Mapping):
             raise ValueError(f"step must be a Step (or its dict), got {type(step).__name__}")
         step = Step.model_validate(dict(step))
-    body = step.model_dump_json()
+    return step
+
+
+def _insert_step(conn: sqlite3.Connection, rid: str, step: Step) -> int:
+    pos = _next_position(conn, rid)
+    conn.execute(
+        "INSERT INTO steps (record_id, position, result, instruction, chosen_by, body)"
+        " VALUES (?, ?, ?, ?, ?, ?)", (rid, pos, step.result, step.instruction, step.chosen_by, step.model_dump_json()))
+    return pos
+
+
+def append_step(store: Store, rid: str, step: Step | Mapping[str, Any]) -> int:
+    step = _as_step(step)
     with store.write() as conn:
         _require(conn, rid, open_only=True)
-        pos = _next_position(conn, rid)
-        conn.execute(
-            "INSERT INTO steps (record_id, position, result, instruction, chosen_by, body)"
-            " VALUES (?, ?, ?, ?, ?, ?)", (rid, pos, step.result, step.instruction, step.chosen_by, body))
-    return pos
+        return _insert_step(conn, rid, step)
 
 
 def drop_last_step(store: Store, rid: str) -> Step | None:
@@ -121,25 +129,42 @@ def drop_last_step(store: Store, rid: str) -> Step | None:
     return Step.model_validate_json(body)
 
 
-def add_event(store: Store, rid: str, kind: str, data: Mapping[str, Any] | None) -> dict[str, Any]:
+def _event_row(kind: str, data: Mapping[str, Any] | None) -> tuple[str, dict[str, Any], str]:
     check_name(kind, "event kind")
     payload = as_dict(data, "event data")
-    data_json = dumps(payload, "event data")
+    return kind, payload, dumps(payload, "event data")
+
+
+def _insert_event(conn: sqlite3.Connection, rid: str, kind: str, payload: dict[str, Any], data_json: str) -> dict[str, Any]:
     at = time.time()
-    with store.write() as conn:
-        _require(conn, rid)
-        (seq,) = conn.execute("SELECT COALESCE(MAX(seq) + 1, 0) FROM events WHERE record_id = ?",
-                              (rid,)).fetchone()
-        (count,) = conn.execute("SELECT COUNT(*) FROM steps WHERE record_id = ?", (rid,)).fetchone()
-        conn.execute("INSERT INTO events (record_id, seq, kind, at, step_count, data) VALUES (?, ?, ?, ?, ?, ?)",
-                     (rid, seq, kind, at, count, data_json))
+    (seq,) = conn.execute("SELECT COALESCE(MAX(seq) + 1, 0) FROM events WHERE record_id = ?", (rid,)).fetchone()
+    (count,) = conn.execute("SELECT COUNT(*) FROM steps WHERE record_id = ?", (rid,)).fetchone()
+    conn.execute("INSERT INTO events (record_id, seq, kind, at, step_count, data) VALUES (?, ?, ?, ?, ?, ?)",
+                 (rid, seq, kind, at, count, data_json))
     return {"seq": seq, "kind": kind, "at": at, "step_count": count, "data": payload}
 
 
-def finish(store: Store, rid: str, summary: Mapping[str, Any] | None) -> None:
+def add_event(store: Store, rid: str, kind: str, data: Mapping[str, Any] | None) -> dict[str, Any]:
+    row = _event_row(kind, data)
+    with store.write() as conn:
+        _require(conn, rid)
+        return _insert_event(conn, rid, *row)
+
+
+def finish(store: Store, rid: str, summary: Mapping[str, Any] | None, steps: Sequence[Step | Mapping[str, Any]] = (),
+           events: Sequence[tuple[str, Mapping[str, Any] | None]] = ()) -> None:
+    """Append the closing `steps` and `events` and mark the record complete, in one transaction: a
+    finish that gives up (the write lock held, the disk full) has stored none of it, so finishing
+    again stores it once (a finish used to store its `done` step, then fail on the next write)."""
     summary_json = dumps(as_dict(summary, "summary"), "summary")
+    closing = [_as_step(s) for s in steps]
+    rows = [_event_row(kind, data) for kind, data in events]
     with store.write() as conn:
         _require(conn, rid, open_only=True)
+        for step in closing:
+            _insert_step(conn, rid, step)
+        for row in rows:
+            _insert_event(conn, rid, *row)
         conn.execute("UPDATE records SET complete = 1, finished = ?, summary = ? WHERE id = ?",
                      (time.time(), summary_json, rid))
 

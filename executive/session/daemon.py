@@ -1,7 +1,8 @@
 """The daemon: one process that owns the world, the tree, the diagrams and the library.
 
-Threads: Zenoh's callback threads only hand a command to the main thread and wait for its verdict
-(`_Slot`); the main thread validates it against the live world, answers, and ticks the tree at a
+Threads: Zenoh's callback threads only hand a command to the main thread (`_Slot`, holding the
+link's `Pending`); the main thread validates it against the live world, answers the query itself
+(no second hand-off back to the callback thread), and ticks the tree at a
 steady pace. Keeping every PyBullet and SQLite call on the main thread removes all locking from
 the world, and the verdict still comes back in well under a millisecond when the robot is idle,
 because the main loop sleeps on the command queue rather than on a timer.
@@ -26,7 +27,7 @@ from executive.hw.camera import CameraProcess, HeadCamera
 from executive.hw.perception import perceive
 from executive.language import parse_option
 from executive.hw.world import World
-from executive.link import LinkServer, Verdict
+from executive.link import LinkServer, Pending, Verdict
 from executive.memory import Library, LibraryError, LibraryUnavailable
 from executive.scenario import Scenario, ScenarioError
 from executive.session.execution import ExecutionSession
@@ -40,7 +41,7 @@ log = logging.getLogger("executive.daemon")
 commands_log = logging.getLogger("executive.daemon.commands")
 TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 
-#: how long a Zenoh callback waits for the main thread's verdict before giving up
+#: how long a command may wait for the main thread before the link refuses it (it is then never carried out)
 VERDICT_TIMEOUT = 20.0
 PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
 STATE_PERIOD = 0.1  # s between state publications while something moves
@@ -65,6 +66,13 @@ class _Slot:
     done: threading.Event = field(default_factory=threading.Event)
     verdict: Verdict | None = None
     received: float = field(default_factory=time.perf_counter)
+    pending: Pending | None = None  # a command's open query: answered from the main thread
+
+    def answer(self, verdict) -> None:
+        self.verdict = verdict
+        if self.pending is not None:
+            self.pending.answer(verdict)
+        self.done.set()
 
 
 class Daemon:
@@ -112,10 +120,13 @@ class Daemon:
         self._after_stall: list = []  # interrupts accepted during a stall, applied once it is over
         self._signals = None
         self._starts: dict[str | None, collections.deque] = {}  # demonstration start times per instructor
+        #: (owner, record id, success data) of the demonstration finished last: a finish retried after its
+        #: verdict was lost (a long library stall, a client time-out) gets the same answer, nothing stored
+        self._finished: tuple[str | None, str, dict] | None = None
         library.guard(self._library_stalled, self._library_resumed, busy_timeout=0.1)
         self.learner = OnlineLearner(library)  # relearns in the background after demonstrations and corrections
         from executive.session.fleet_serve import FleetQueryables, with_pull  # fleet: library/**, status, pulls
-        self.link = LinkServer(robot, zenoh_config, self._handle,  # last: the token says "ready"
+        self.link = LinkServer(robot, zenoh_config, submit=self._submit, verdict_timeout=VERDICT_TIMEOUT,
                                queries=with_pull({name: self._asker(name) for name in ("view", "vocabulary", "choices",
                                                                                        "library")}, lambda: self.fleet))
         self.fleet = FleetQueryables(self.link._session, robot, self._asker("fleet"), library=library,
@@ -123,12 +134,8 @@ class Daemon:
         self.publish_state()
 
     # -- the Zenoh side (callback threads) ---------------------------------------------------------
-    def _handle(self, kind: str, request) -> Verdict:
-        slot = _Slot(kind, request)
-        self.commands.put(slot)
-        if not slot.done.wait(VERDICT_TIMEOUT):
-            return Verdict.reject(f"the daemon did not answer the {kind} within {VERDICT_TIMEOUT:.0f} s")
-        return slot.verdict  # type: ignore[return-value]
+    def _submit(self, pending: Pending) -> None:
+        self.commands.put(_Slot(pending.kind, pending.request, pending=pending))
 
     def _asker(self, name: str):
         """A data query answered on the main thread (it reads the live world or the library)."""
@@ -236,6 +243,8 @@ class Daemon:
                 slot.verdict = {"ok": False, "error": f"internal error while answering {slot.kind[4:]}: {exc}"}
             slot.done.set()
             return
+        if slot.pending is not None and not slot.pending.claim():
+            return  # already refused as not answered in time: it must not happen now
         self._in_command = slot.kind
         try:
             verdict = getattr(self, f"_on_{slot.kind}")(slot.request)
@@ -247,9 +256,9 @@ class Daemon:
             verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
         finally:
             self._in_command = None
-        slot.verdict = verdict
-        slot.done.set()
-        commands_log.info("%s", _command_line(slot.kind, slot.request, verdict, self.scenario.lexicon()))
+        slot.answer(verdict)  # the reply leaves now; logging and the state publication come after it
+        if commands_log.isEnabledFor(logging.INFO):
+            commands_log.info("%s", _command_line(slot.kind, slot.request, verdict, self.scenario.lexicon()))
         if TRACE:
             log.warning("trace %s: queued %.3f ms, processed %.3f ms", slot.kind, (t0 - slot.received) * 1e3,
                         (time.perf_counter() - t0) * 1e3)
@@ -349,10 +358,17 @@ class Daemon:
             teach.matcher, teach.library_policy = offers_for(self.library, self.fleet)
             rid = teach.start()  # the demonstration exists only once its record does (nothing half-applied)
             self.teach = teach
+            self._finished = None
             self._starts.setdefault(req.instructor, collections.deque()).append(time.monotonic())
             self.feedback("ack", rid, f"ack: start a demonstration of {task}", {"record": rid, "task": task})
             self.feedback("success", rid, f"demonstration {rid} of {task} started", {"record": rid, "task": task})
             return Verdict.accept(rid)  # type: ignore[arg-type]
+        if self.teach is None and action == "finish" and self._finished is not None \
+                and req.instructor in (None, self._finished[0]):
+            _, rid, data = self._finished
+            self.feedback("success", rid, f"demonstration {rid} was already finished; nothing new stored",
+                          {**data, "repeated": True})
+            return Verdict.accept(rid)
         if self.teach is None:
             return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"
                                   f" (got {action!r})")
@@ -373,6 +389,7 @@ class Daemon:
             return Verdict.accept(ref)
         if action == "finish":
             summary = self.teach.finish(keywords=req.keywords)
+            self._finished = (self.teach.instructor, rid, {"record": rid, **summary})
             self.feedback("success", rid, f"demonstration {rid} finished" +
                           ("" if summary["goal_reached"] else " (goal not reached: kept, marked failed, not learned"
                                                               " from)"), {"record": rid, **summary})
@@ -602,17 +619,18 @@ class Daemon:
         if slot.kind.startswith("ask_"):  # the page's read-only queries (camera view, vocabulary, ...)
             self.process(slot)
             return
+        if slot.pending is not None and not slot.pending.claim():
+            return
         if slot.kind == "interrupt":
             ref = self._id("int")
             self._after_stall.append(slot.request)
             action = slot.request.action
-            slot.verdict = Verdict.accept(ref)
             self.feedback("ack", ref, f"{action}: accepted; nothing moves while the library cannot be written, and"
                           f" the {action} applies as soon as it can", {"action": action, "deferred": True})
+            slot.answer(Verdict.accept(ref))
         else:
-            slot.verdict = Verdict.reject(f"the library cannot be written ({self._stalled}); the robot is paused"
-                                          " until it can, and only interrupts are taken meanwhile")
-        slot.done.set()
+            slot.answer(Verdict.reject(f"the library cannot be written ({self._stalled}); the robot is paused"
+                                       " until it can, and only interrupts are taken meanwhile"))
 
     def _library_resumed(self) -> None:
         if self._stalled is None:
@@ -741,8 +759,7 @@ class Daemon:
                 slot = self.commands.get_nowait()
             except queue.Empty:
                 break
-            slot.verdict = Verdict.reject("the daemon is shutting down")
-            slot.done.set()
+            slot.answer(Verdict.reject("the daemon is shutting down"))
         self.world.close()
         self.library.close()
 

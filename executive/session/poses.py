@@ -25,9 +25,13 @@ def pose_data(world) -> dict[str, Any]:
     return {"objects": objects, "base": [float(v) for v in world.robot.base()]}
 
 
+def pose_event(world, after_step: int | None, instruction: str | None = None) -> tuple[str, dict[str, Any]]:
+    """The `(kind, data)` of the pose event after step `after_step` (None = the initial world)."""
+    return POSE_EVENT, {"after_step": after_step, "instruction": instruction, **pose_data(world)}
+
+
 def record_pose(library, record_id: str | None, world, after_step: int | None, instruction: str | None = None) -> None:
     """Store the world's poses as a `pose` event (after step `after_step`; None = the initial world)."""
     if library is None or record_id is None:
         return
-    library.add_event(record_id, POSE_EVENT, {"after_step": after_step, "instruction": instruction,
-                                              **pose_data(world)})
+    library.add_event(record_id, *pose_event(world, after_step, instruction))

@@ -17,7 +17,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, parse
 from executive.memory import Library
-from executive.session.poses import record_pose
+from executive.session.poses import pose_event, record_pose
 from executive.skills.run import SkillRun
 from executive.vocabulary import CALL_RE, Instruction, Step
 
@@ -117,8 +117,8 @@ class TeachingSession:
             record_pose(self.library, self.record_id, self.world, None)  # replay checks poses against these
         return self.record_id
 
-    def _store(self, step: Step) -> None:
-        if self.library is not None and self.record_id is not None:
+    def _store(self, step: Step, stored: bool = False) -> None:
+        if not stored and self.library is not None and self.record_id is not None:
             self.library.append_step(self.record_id, step)
             record_pose(self.library, self.record_id, self.world, step.index, step.instruction)
         self.steps.append(step)
@@ -375,19 +375,21 @@ class TeachingSession:
         `keywords` (already checked, link.messages.check_keywords) classify the task; they are kept in
         the record's summary, where the fleet's library index and `library search` find them."""
         final = perceive(self.world).to_dict()
-        self._store(Step(index=len(self.steps), instruction="done", chosen_by="instructor",
-                         instructor=self.instructor, result="success", state_before=final, state_after=final,
-                         started_at=time.time()))
+        done = Step(index=len(self.steps), instruction="done", chosen_by="instructor", instructor=self.instructor,
+                    result="success", state_before=final, state_after=final, started_at=time.time())
         self.measures.sim_time = self.world.sim_time - self._sim0
         self.measures.wall_time = (time.time() - self._t0) if self._t0 else 0.0
         summary = self.summary()
         if keywords:
             summary["keywords"] = list(keywords)
         if self.library is not None and self.record_id is not None:
+            # the done step, its pose and the summary in one transaction: a finish that fails stored nothing
             self.library.finish(self.record_id, {**summary, "sim_time": self.measures.sim_time,
                                                  "wall_time": self.measures.wall_time,
                                                  "retries": self.measures.retries,
-                                                 "unmet": self.world.goal_unmet()})
+                                                 "unmet": self.world.goal_unmet()},
+                                steps=[done], events=[pose_event(self.world, done.index, "done")])
+        self._store(done, stored=True)
         self.finished = True
         return summary
 
