@@ -1,12 +1,14 @@
 """Latency of the Zenoh link on loopback, in one run: what the transport costs and what we add.
 
-    python bench/link.py [--n 2000] [--daemon "executive run hanoi --listen {endpoint}"]
+    python bench/link.py [--n 300] [--daemon "executive run hanoi --listen {endpoint}"] [--no-tls]
 
 Rows: a raw zenoh-python query to a bare queryable in a second process (the floor); LinkServer's
 request->verdict round trip (parse + handler + JSON verdict); instruction->ack through a toy server
-whose handler enqueues and whose worker thread publishes the ack, as the daemon does. The daemon rows
-(instruction->ack, interrupt->halt) are the HOOK below, filled in once `executive run` exists.
-The servers are this file run with --serve raw|link.
+whose handler enqueues and whose worker thread publishes the ack, as the daemon does; the real daemon
+(`executive run`): instruction->ack and interrupt->halt. Then the same floor and daemon row again
+with the secure deployment `executive secure init` generates (TLS, usrpwd, access control; the
+client commands on its instructor key), each TLS row's ratio taken to the TLS floor.
+The servers are this file run with --serve raw|link. Takes ~1 min at --n 300 on 2 idle cores.
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from executive.link import LinkClient, LinkServer, ShutdownSignals, Verdict, mak
 RAW_KEY = "bench/raw/q"
 RAW_ALIVE = "bench/raw/alive"
 ROBOT = "bench"
+INSTRUCTOR = "bench"  # the secure deployment's one instructor
 
 
 def free_endpoint() -> str:
@@ -46,16 +49,23 @@ def free_endpoint() -> str:
 
 
 # ---- servers (child processes) --------------------------------------------------------------------
-def serve_raw(endpoint: str, signals: ShutdownSignals) -> None:
-    session = zenoh.open(make_config("daemon", listen=endpoint))
+def serve_raw(endpoint: str, signals: ShutdownSignals, zenoh_config: str | None = None) -> None:
+    """A bare queryable; with a secure deployment's daemon config it serves the instructor's command key
+    (the one its access control lets the client query) and the robot's alive token."""
+    if zenoh_config:
+        session = zenoh.open(make_config("daemon", zenoh_config=zenoh_config))
+        key, alive = f"l3d/pr2/instruction/{INSTRUCTOR}", "l3d/pr2/alive"
+    else:
+        session = zenoh.open(make_config("daemon", listen=endpoint))
+        key, alive = RAW_KEY, RAW_ALIVE
     reply = Verdict.accept("c1").to_bytes()
 
     def on_query(query: zenoh.Query) -> None:
         with query:
             query.reply(query.key_expr, reply)
 
-    queryable = session.declare_queryable(RAW_KEY, on_query)
-    token = session.liveliness().declare_token(RAW_ALIVE)
+    queryable = session.declare_queryable(key, on_query)
+    token = session.liveliness().declare_token(alive)
     signals.wait()
     token.undeclare()
     queryable.undeclare()
@@ -97,23 +107,31 @@ def timed(fn, n: int, warmup: int) -> np.ndarray:
     return out * 1e3  # ms
 
 
-def spawn(mode: str, endpoint: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, __file__, "--serve", mode, "--listen", endpoint])
+def spawn(mode: str, endpoint: str, zenoh_config: str | None = None) -> subprocess.Popen:
+    extra = ["--zenoh-config", zenoh_config] if zenoh_config else []
+    return subprocess.Popen([sys.executable, __file__, "--serve", mode, "--listen", endpoint, *extra])
 
 
-def bench_raw(n: int, warmup: int) -> np.ndarray:
+def bench_raw(n: int, warmup: int, deployment: Path | None = None) -> np.ndarray:
+    """The floor; with `deployment`, over its TLS + usrpwd + access-control configs."""
     ep = free_endpoint()
-    proc = spawn("raw", ep)
-    session = zenoh.open(make_config("client", connect=ep))
+    if deployment is not None:
+        proc = spawn("raw", ep, str(deployment / "daemon.json5"))
+        session = zenoh.open(make_config("client", zenoh_config=str(deployment / "clients" / f"{INSTRUCTOR}.json5")))
+        key, alive = f"l3d/pr2/instruction/{INSTRUCTOR}", "l3d/pr2/alive"
+    else:
+        proc = spawn("raw", ep)
+        session = zenoh.open(make_config("client", connect=ep))
+        key, alive = RAW_KEY, RAW_ALIVE
     try:
         up = threading.Event()
-        live = session.liveliness().declare_subscriber(RAW_ALIVE, lambda s: up.set(), history=True)
+        live = session.liveliness().declare_subscriber(alive, lambda s: up.set(), history=True)
         if not up.wait(30):
             raise SystemExit("the raw queryable process never came up")
-        body = json.dumps({"text": "pick up red disk", "instructor": "bench"}).encode()
+        body = json.dumps({"text": "pick up red disk", "instructor": INSTRUCTOR}).encode()
 
         def once() -> None:
-            replies = list(session.get(RAW_KEY, payload=body, timeout=5))
+            replies = list(session.get(key, payload=body, timeout=5))
             assert replies and replies[0].ok is not None
 
         result = timed(once, n, warmup)
@@ -152,21 +170,35 @@ def bench_link(n: int, warmup: int) -> tuple[np.ndarray, np.ndarray]:
         proc.wait(30)
 
 
-# ---- HOOK(daemon): instruction->ack and interrupt->halt through `executive run` ---------------------
-# Filled in by the daemon's author: start the daemon command (with {endpoint} substituted), start a
-# demonstration, and send instructions that are always valid in its world, timing send -> `ack`
-# feedback with the command's id; then time `interrupt pause` -> the `state` message with mode
-# "paused". Return arrays of milliseconds, or None while not implemented.
+# ---- the daemon: instruction->ack and interrupt->halt through `executive run` ------------------------
+# Start the daemon command (with {endpoint} substituted), start a demonstration, and send instructions
+# that are always valid in its world, timing send -> `ack` feedback with the command's id; then time
+# `interrupt pause` -> the `state` message with mode "paused". Arrays of milliseconds.
 DEFAULT_DAEMON = (f"{sys.executable} -m executive --library {tempfile.mkdtemp(prefix='bench-link-')}"
                   " run hanoi --listen {endpoint} --speed 0 --quiet")
 
 
+def secure_deployment(directory: Path) -> Path:
+    """`executive secure init` (as a user runs it) on a free loopback TLS port, one instructor."""
+    endpoint = free_endpoint().replace("tcp/", "tls/")
+    subprocess.run([sys.executable, "-m", "executive", "secure", "init", str(directory), "--instructor", INSTRUCTOR,
+                    "--endpoint", endpoint], check=True, capture_output=True, timeout=120)
+    return directory
+
+
 @contextlib.contextmanager
-def daemon_client(command: str):
-    """The daemon command running on a free endpoint, and a client that has seen it come up."""
-    ep = free_endpoint()
-    proc = subprocess.Popen(shlex.split(command.format(endpoint=ep)))
-    client = LinkClient("pr2", make_config("client", connect=ep))
+def daemon_client(command: str, deployment: Path | None = None):
+    """The daemon command running on a free endpoint (or the deployment's), and a client that has seen it
+    come up (with a deployment: the instructor's TLS config, commanding on their own key)."""
+    if deployment is not None:
+        command = command.replace("--listen {endpoint}", f"--zenoh-config {deployment / 'daemon.json5'}")
+        config = make_config("client", zenoh_config=str(deployment / "clients" / f"{INSTRUCTOR}.json5"))
+    else:
+        ep = free_endpoint()
+        command = command.format(endpoint=ep)
+        config = make_config("client", connect=ep)
+    proc = subprocess.Popen(shlex.split(command))
+    client = LinkClient("pr2", config, instructor=INSTRUCTOR if deployment is not None else None)
     try:
         if not client.wait_for_daemon(60):
             raise SystemExit(f"the daemon ({command}) never came up")
@@ -180,10 +212,10 @@ def daemon_client(command: str):
 MOVES = ("move to left peg", "move to right peg")  # valid in any Hanoi state
 
 
-def bench_daemon_ack(command: str | None, n: int, warmup: int) -> np.ndarray | None:
+def bench_daemon_ack(command: str | None, n: int, warmup: int, deployment: Path | None = None) -> np.ndarray | None:
     if not command:
         return None
-    with daemon_client(command) as client:
+    with daemon_client(command, deployment) as client:
         assert client.demonstration("start", "hanoi", "bench")["ok"]
         moves = itertools.cycle(MOVES)
         fb = client.feedback()
@@ -224,43 +256,63 @@ def bench_daemon_interrupt(command: str | None, n: int) -> np.ndarray | None:
 
 
 # ---- report -----------------------------------------------------------------------------------------
-def row(name: str, ms: np.ndarray | None, floor: float, hint: str = "") -> str:
+def row(name: str, ms: np.ndarray | None, floor: float | None, hint: str = "") -> str:
     if ms is None:
-        return f"{name:<44} {'-':>6} {'not measured':>12}   {hint}"
+        return f"{name:<48} {'-':>6} {'not measured':>12}   {hint}"
     med, p99 = float(np.median(ms)), float(np.percentile(ms, 99))
-    return f"{name:<44} {len(ms):>6} {med:>9.3f} ms {p99:>8.3f} ms {med / floor:>7.2f}x"
+    ratio = f"{med / floor:>7.2f}x" if floor else f"{'-':>8}"
+    return f"{name:<48} {len(ms):>6} {med:>9.3f} ms {p99:>8.3f} ms {ratio}"
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=2000, help="round trips per row (default 2000)")
-    ap.add_argument("--warmup", type=int, default=200)
+    ap.add_argument("--n", type=int, default=300, help="round trips per row (default 300)")
+    ap.add_argument("--warmup", type=int, default=50)
     ap.add_argument("--daemon", metavar="CMD", default=DEFAULT_DAEMON,
                     help="daemon command line with {endpoint}, for the daemon rows (default: the real `executive run`"
                          " on a temporary library; '' to skip)")
+    ap.add_argument("--no-tls", action="store_true", help="skip the rows over the secure deployment (TLS)")
     ap.add_argument("--serve", choices=["raw", "link"], help=argparse.SUPPRESS)
     ap.add_argument("--listen", help=argparse.SUPPRESS)
+    ap.add_argument("--zenoh-config", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
 
     if args.serve:
         signals = ShutdownSignals()
-        (serve_raw if args.serve == "raw" else serve_link)(args.listen, signals)
+        if args.serve == "raw":
+            serve_raw(args.listen, signals, args.zenoh_config)
+        else:
+            serve_link(args.listen, signals)
         return 0
 
+    load = os.getloadavg()
+    started = time.perf_counter()
     raw = bench_raw(args.n, args.warmup)
     verdicts, acks = bench_link(args.n, args.warmup)
     daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
+    raw_tls = daemon_tls = None
+    if not args.no_tls:
+        with tempfile.TemporaryDirectory(prefix="bench-link-tls-") as tmp:
+            raw_tls = bench_raw(args.n, args.warmup, secure_deployment(Path(tmp) / "raw"))
+            if args.daemon:
+                daemon_tls = bench_daemon_ack(args.daemon, args.n, args.warmup, secure_deployment(Path(tmp) / "daemon"))
     floor = float(np.median(raw))
-    print(f"Zenoh link latency on loopback ({os.cpu_count()} cores, zenoh-python, peer mode, two processes)")
-    print(f"{'path':<44} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}")
+    tls_floor = float(np.median(raw_tls)) if raw_tls is not None else None
+    print(f"Zenoh link latency on loopback ({os.cpu_count()} cores, zenoh-python, peer mode, two processes;"
+          f" load average {load[0]:.2f} at the start, {os.getloadavg()[0]:.2f} at the end,"
+          f" {time.perf_counter() - started:.0f} s)")
+    print(f"{'path':<48} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}")
     print(row("raw zenoh query -> reply (bare queryable)", raw, floor))
     print(row("LinkServer request -> verdict", verdicts, floor))
     print(row("LinkServer instruction -> ack (toy worker)", acks, floor))
     print(row("daemon instruction -> ack", daemon_ack, floor, "--daemon CMD"))
     print(row("daemon interrupt -> halt (state paused)", daemon_halt, floor, "--daemon CMD"))
-    print("ratio = median / raw median; target: daemon instruction->ack < 2 ms median and <= 3x raw;"
-          " interrupt->halt < 100 ms median")
+    if not args.no_tls:
+        print(row("TLS: raw zenoh query -> reply (secure init)", raw_tls, tls_floor))
+        print(row("TLS: daemon instruction -> ack (secure init)", daemon_tls, tls_floor, "--daemon CMD"))
+    print("ratio = median / the raw median over the same transport (TLS rows: the TLS raw median); target:"
+          " daemon instruction->ack < 2 ms median and <= 3x raw; interrupt->halt < 100 ms median")
     return 0
 
 

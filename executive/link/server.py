@@ -26,7 +26,8 @@ from typing import Any
 import zenoh
 
 from executive.link.keys import COMMANDS, Keys, check_instructor
-from executive.link.messages import Feedback, Request, RequestError, StatePublication, Verdict, parse_request
+from executive.link.messages import (FEEDBACK_KINDS, MODES, Feedback, Request, RequestError, StatePublication,
+                                     Verdict, parse_request)
 
 log = logging.getLogger("executive.link")
 
@@ -336,20 +337,31 @@ class LinkServer:
             self.counts[outcome] += 1
 
     def publish_feedback(self, kind: str, ref: str | None = None, text: str = "",
-                         data: Mapping[str, Any] | None = None) -> Feedback:
-        """Publish one cue; seq order equals publication order, from any thread."""
+                         data: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """Publish one cue (returned as the dict sent); seq order equals publication order, from any thread.
+
+        The message is checked against `Feedback` by hand and encoded with json.dumps: building and
+        dumping the pydantic model cost ~3x more, and an ack is published on every command's critical
+        path. Anything the fast path cannot encode exactly (NaN, a set, ...) goes through the model."""
+        if kind not in _FEEDBACK_KINDS or not (ref is None or type(ref) is str) or type(text) is not str:
+            Feedback(seq=1, kind=kind, ref=ref, text=text)  # raises the model's own error, naming the field
+        body = dict(data or {})
         with self._feedback_lock:  # held across put so that no later seq can overtake an earlier one
             self._check_open()
-            fb = Feedback(seq=next(self._seq), kind=kind, ref=ref, text=text, data=dict(data or {}))
-            self._feedback.put(fb.model_dump_json().encode())
-        return fb
+            msg = {"seq": next(self._seq), "kind": kind, "ref": ref, "text": text, "data": body}
+            self._feedback.put(_encode(msg, Feedback))
+        return msg
 
-    def publish_state(self, state: Mapping[str, Any], mode: str, running: str | None = None) -> StatePublication:
-        pub = StatePublication(state=dict(state), mode=mode, running=running)
+    def publish_state(self, state: Mapping[str, Any], mode: str, running: str | None = None) -> dict[str, Any]:
+        """Publish the world's state and mode (returned as the dict sent); checked as `StatePublication`."""
+        msg = {"state": dict(state), "mode": mode, "running": running}
+        if mode not in _MODES or not (running is None or type(running) is str) or not all(
+                type(k) is str and type(v) in (str, bool, int) for k, v in msg["state"].items()):
+            msg = StatePublication(**msg).model_dump(mode="json")  # validates (and coerces) as the model does
         with self._state_lock:
             self._check_open()
-            self._state.put(pub.model_dump_json().encode())
-        return pub
+            self._state.put(_encode(msg, StatePublication))
+        return msg
 
     def publish_camera(self, image: bytes, encoding: str = "image/png", taken: float | None = None) -> None:
         """One camera frame (PNG or JPEG bytes); dropped rather than queued when the network is slow.
@@ -390,6 +402,17 @@ class LinkServer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+_FEEDBACK_KINDS = frozenset(FEEDBACK_KINDS)
+_MODES = frozenset(MODES)
+
+
+def _encode(msg: dict[str, Any], model: type) -> bytes:
+    try:
+        return json.dumps(msg, allow_nan=False, separators=(",", ":")).encode()
+    except (TypeError, ValueError):  # what plain JSON cannot say exactly: as pydantic would write it
+        return model.model_construct(**msg).model_dump_json().encode()
 
 
 def _concrete(key: str) -> str:
