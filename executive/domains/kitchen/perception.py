@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from executive.domains.kitchen.state import active, amount, cooked_seconds, heat, show, state, unit_of
+from executive.domains.kitchen.state import (active, amount, cooked_seconds, heat, show, since_addition, state,
+                                             unit_of)
 from executive.hw.world import World
 
 
@@ -27,7 +28,8 @@ def food_state(world: World, ingredient: str) -> str:
 
 def features(world: World) -> dict[str, str | bool | int]:
     """`sauce pan olive oil` → `2 tbsp`, `mushrooms state` → `chopped`, `stove` → `on`, `stove holds`,
-    `stirred since last addition` and `sauce pan heat` (cold / warming / hot: the pan)."""
+    `stirred since last addition`, `sauce pan heat` (cold / warming / hot: the pan) and `time since last
+    addition` (nothing added / under a minute / a minute or more: the pan)."""
     if not active(world):
         return {}
     k = state(world)
@@ -46,6 +48,7 @@ def features(world: World) -> dict[str, str | bool | int]:
     if k.pan is not None:
         out["stirred since last addition"] = bool(k.stirred[k.pan])
         out[f"{k.pan} heat"] = heat(world, k.pan)
+        out["time since last addition"] = since_addition(world, k.pan)
     return out
 
 

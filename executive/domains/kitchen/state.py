@@ -92,6 +92,7 @@ class KitchenState:
     heated: list[str] = field(default_factory=list)  # containers that have been hot at some time (pans)
     log: list[Event] = field(default_factory=list)
     hot_since: dict[str, float] = field(default_factory=dict)  # container → sim time it went on a lit stove
+    added_at: dict[str, float] = field(default_factory=dict)  # container → sim time of the last pour into it
 
 
 def active(world: World) -> bool:
@@ -203,6 +204,22 @@ def heat(world: World, container: str) -> str:
     return "hot" if world.sim_time - since >= WARM_AFTER else "warming"
 
 
+#: seconds after an addition from which the pan counts as having stood a while (broth is absorbed
+#: in about a minute): what "let it absorb" (`wait 1 min` between two additions) waits for
+ABSORB_AFTER = 60.0
+
+
+def since_addition(world: World, container: str) -> str:
+    """How long since the last addition to a container, as the recipe needs it (a Markov feature,
+    DESIGN.md, like `heat`): `nothing added`, `under a minute`, `a minute or more`. Without it,
+    letting the broth absorb (`wait 1 min` between two additions) changes nothing perception
+    shows, and the states before and after the wait, which need different next steps, look equal."""
+    at = state(world).added_at.get(container)
+    if at is None:
+        return "nothing added"
+    return "a minute or more" if world.sim_time - at >= ABSORB_AFTER else "under a minute"
+
+
 def _t(world: World) -> float:
     return round(world.sim_time, 6)
 
@@ -247,6 +264,7 @@ def pour(world: World, source: str, target: str, amount_text: str) -> dict[str, 
         k.log.append(Pour(_t(world), source, target, ingredient, qty, k.hot.get(target, False),
                           k.chopped.get(ingredient, False), cooked_seconds(world, ingredient)))
     k.stirred[target] = False
+    k.added_at[target] = world.sim_time
     return moved
 
 
