@@ -158,11 +158,12 @@ def _distinct_columns(states: Sequence[Mapping[str, Any]], opts: Sequence[str], 
             return tuples, None
     except KeyError:
         return None, None
-    keys = list(zip(tuples, opts))
-    first = dict.fromkeys(keys)
-    if len(first) == len(keys):
+    index: dict = {}
+    number = index.setdefault
+    inv = [number(key, len(index)) for key in zip(tuples, opts)]  # each row's distinct row, in one pass
+    if len(index) == len(inv):
         return list(zip(*tuples)), None
-    reps = list(first)
+    reps = list(index)
     columns = list(zip(*(t for t, _ in reps)))
     for i, col in enumerate(columns):
         kinds = set(map(type, col))
@@ -173,6 +174,4 @@ def _distinct_columns(states: Sequence[Mapping[str, Any]], opts: Sequence[str], 
         every.discard(type(None))
         if len(every) > 1:
             return list(zip(*tuples)), None
-    index = dict(zip(reps, range(len(reps))))
-    inv = np.fromiter(map(index.__getitem__, keys), dtype=np.int64, count=len(keys))
-    return columns, (inv, reps)
+    return columns, (np.array(inv, dtype=np.int64), reps)

@@ -363,7 +363,7 @@ class FamilyScorer:
 
 #: cells of one batch of families: numpy's temporaries stay under glibc's mmap threshold
 #: (128 KiB), so they are reused from the heap instead of being faulted in afresh every time
-#: (measured: 1.6x faster on the 10-variable benchmark than one batch per level)
+#: (measured: the 10-variable benchmark's subset scan 1.8 ms, against 2.3 ms in one batch per level)
 CHUNK_CELLS = 1 << 14
 
 
