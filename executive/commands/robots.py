@@ -7,7 +7,6 @@ as soon as the connection closes, so it is not listed.
 
 from __future__ import annotations
 
-import json
 import sys
 
 from executive.commands.common import emit
@@ -23,25 +22,7 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def live_robots(session, timeout: float = 2.0) -> list[str]:
-    names = set()
-    for reply in session.liveliness().get("l3d/*/alive", timeout=timeout):
-        if reply.ok is not None:
-            parts = str(reply.ok.key_expr).split("/")
-            if len(parts) == 3:
-                names.add(parts[1])
-    return sorted(names)
-
-
-def ask(session, key: str, timeout: float = 2.0) -> dict | None:
-    """The first JSON reply to a query on `key`, or None when no one answered."""
-    for reply in session.get(key, timeout=timeout):
-        if reply.ok is not None:
-            try:
-                return json.loads(reply.ok.payload.to_bytes())
-            except ValueError:
-                return None
-    return None
+from executive.link.fleet import ask_json as ask, live_robots  # noqa: E402  (shared with the page and the daemon)
 
 
 def statuses(session, timeout: float = 2.0) -> list[dict]:

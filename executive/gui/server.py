@@ -135,7 +135,8 @@ class Bridge:
         self.history.append(msg)
         self._all({"type": "feedback", "msg": msg})
         if msg.get("kind") == "success" and isinstance(msg.get("data"), dict) and (
-                "renamed" in msg["data"] or msg["data"].get("record") and "goal_reached" in msg["data"]):
+                "renamed" in msg["data"] or "pulled" in msg["data"] or msg["data"].get("record")
+                and "goal_reached" in msg["data"]):
             asyncio.ensure_future(self._refresh_vocabulary())  # tasks and subtasks the builder offers changed
         if msg.get("kind") == "learned":
             asyncio.ensure_future(self._refresh_vocabulary())
@@ -229,6 +230,22 @@ def create_app(robot: str, config) -> Starlette:
     async def index(_request: Request) -> Response:
         return FileResponse(STATIC / "index.html", media_type="text/html")
 
+    async def fleet(_request: Request) -> Response:  # the fleet panel (static/fleet.js): other robots' skills
+        from executive.link.fleet import fleet_skills
+        return JSONResponse(await asyncio.to_thread(fleet_skills, bridge.client))
+
+    async def fleet_pull(request: Request) -> Response:  # its Pull buttons: this robot's daemon fetches and stores
+        try:
+            body = await request.json()
+        except ValueError:
+            body = None
+        if not isinstance(body, dict) or set(body) != {"from", "name"}:
+            return JSONResponse({"ok": False, "error": 'send {"from": ROBOT, "name": NAME}'}, status_code=400)
+        try:
+            return JSONResponse(await bridge.ask("library", {"action": "pull", **body}))
+        except NoReply as exc:
+            return JSONResponse({"ok": False, "error": f"the robot did not answer: {exc}"})
+
     async def health(_request: Request) -> Response:
         return JSONResponse({"robot": robot, "alive": bridge.alive, "pages": len(bridge.pages),
                              "frame": bridge.frame is not None})
@@ -241,7 +258,8 @@ def create_app(robot: str, config) -> Starlette:
         finally:
             await bridge.stop()
 
-    app = Starlette(routes=[Route("/", index), Route("/health", health),
+    app = Starlette(routes=[Route("/", index), Route("/health", health), Route("/fleet", fleet),
+                            Route("/fleet/pull", fleet_pull, methods=["POST"]),
                             WebSocketRoute("/ws", bridge.serve_page),
                             Mount("/static", StaticFiles(directory=STATIC), name="static")],
                     lifespan=lifespan)

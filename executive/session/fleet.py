@@ -329,7 +329,9 @@ def status(daemon) -> dict:
 def announce_pull(feedback, out: Mapping[str, Any], during: str | None = None) -> dict:
     """A `success` feedback for a pull (`data.pulled`: name, kind, version, origin, stored)."""
     o = out["origin"]
-    who = f", taught by {o['instructor']}" if o.get("instructor") else ""
+    names = list(o.get("instructors") or ([o["instructor"]] if o.get("instructor") else []))
+    who = f" (taught by {', '.join(names[:3])}" + (f" and {len(names) - 3} more)" if len(names) > 4 else
+                                                    "".join(f", {n}" for n in names[3:]) + ")") if names else ""
     src = f"{o.get('robot')}'s {o.get('kind')} {o.get('name')} v{o.get('version')}{who}"
     text = (f"pulled {src} into the library as {out['kind']} {out['name']} v{out['version']}" if out["stored"]
             else f"already in the library: {out['kind']} {out['name']} v{out['version']} is {src}")

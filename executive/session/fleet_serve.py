@@ -24,7 +24,6 @@ from __future__ import annotations
 import json
 import logging
 import threading
-import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -42,13 +41,8 @@ QUERY_TIMEOUT = 3.0
 
 def zenoh_ask(session: zenoh.Session, key: str, timeout: float = QUERY_TIMEOUT) -> dict | None:
     """The first JSON reply to a query on `key`, or None when nobody answered in time."""
-    for reply in session.get(key, timeout=timeout):
-        if reply.ok is not None:
-            try:
-                return json.loads(reply.ok.payload.to_bytes())
-            except ValueError:
-                return None
-    return None
+    from executive.link.fleet import ask_json
+    return ask_json(session, key, timeout)
 
 
 class FleetCache:

@@ -191,6 +191,12 @@ def library_listing(library) -> dict:
             entry = subtasks.setdefault(name, {"name": name, "parameters": list(sub.params),
                                                "steps": list(sub.template), "tasks": []})
             entry["tasks"].append(policy.task)
+    from executive.session.fleet import imported_policy  # pulled from other robots: listed with their origin
+    pulled = imported_policy(library, exclude=subtasks)
+    for name, (sub, _diagram) in (pulled.library() if pulled else {}).items():
+        origin = (library.diagram_versions(name)[-1].get("meta") or {}).get("origin") or {}
+        subtasks[name] = {"name": name, "parameters": list(sub.params), "steps": list(sub.template), "tasks": [],
+                          "origin": origin}
     demos = {}
     for info in library.records(kind="demonstration"):
         demos[info.task] = demos.get(info.task, 0) + 1

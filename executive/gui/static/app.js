@@ -435,7 +435,7 @@ function libraryRow(sub) {
   const li = document.createElement("li");
   const head = document.createElement("div");
   const name = document.createElement("strong"); name.textContent = `${sub.name}(${sub.parameters.join(", ")})`;
-  head.append(name, ` — used by ${sub.tasks.join(", ")}`);
+  head.append(name, sub.origin ? ` — ${fleetOrigin(sub.origin)}` : ` — used by ${sub.tasks.join(", ")}`);
   const steps = document.createElement("div"); steps.className = "steps"; steps.textContent = sub.steps.join(" → ");
   const row = document.createElement("div"); row.className = "row";
   const rename = button(`Rename ${sub.name}`, () => {
@@ -569,7 +569,7 @@ function wire() {
     command("demonstration", { action: "start", task, instructor: instructor() }, `start a demonstration of ${task}`);
   });
   $("undo").addEventListener("click", () => command("demonstration", { action: "undo", instructor: instructor() }, "undo"));
-  $("finish").addEventListener("click", () => command("demonstration", { action: "finish", instructor: instructor() }, "finish the demonstration"));
+  $("finish").addEventListener("click", () => command("demonstration", { action: "finish", instructor: instructor(), ...finishKeywords() }, "finish the demonstration"));
   $("run-task").addEventListener("click", () => {
     const task = $("task").value || (page.vocab && page.vocab.scenario);
     let initial = null;
