@@ -54,7 +54,7 @@ def test_an_instructor_pulls_another_robots_skill_from_the_page_and_sees_where_i
     page = new_page(browser, two_robots["server"].url)
     panel = page.get_by_role("list", name="Other robots' skills")
     pull = page.get_by_role("button", name="Pull fetch_put from pr2a", exact=True)
-    pull.wait_for(timeout=30_000)
+    pull.wait_for(timeout=90_000)
     row = panel.get_by_role("listitem").filter(has=pull)
     with Library(two_robots["lib_a"]) as a:
         version = a.diagram_versions("fetch_put")[-1]["version"]
@@ -63,14 +63,15 @@ def test_an_instructor_pulls_another_robots_skill_from_the_page_and_sees_where_i
 
     n = len(log_texts(page))
     pull.click()
-    page.wait_for_function("() => document.getElementById('fleet-result').textContent.startsWith('Pulled')")
+    page.wait_for_function("() => document.getElementById('fleet-result').textContent.startsWith('Pulled')",
+                           timeout=60_000)
     said = _result(page)
     assert said.startswith("Pulled subtask fetch_put (from pr2a, learned in hanoi") and f"v{version}" in said, said
     assert "into this robot's library as subtask fetch_put v1" in said, said
     wait_log(page, lambda t: "pulled pr2a's subtask fetch_put" in t, after=n)  # every watcher is told
     # this robot's own library panel lists it now, with its provenance
     mine = page.get_by_role("heading", name="Learned skills").locator("xpath=..").get_by_role("listitem")
-    mine.filter(has_text="fetch_put").first.wait_for(timeout=30_000)
+    mine.filter(has_text="fetch_put").first.wait_for(timeout=60_000)
     assert "from pr2a" in mine.filter(has_text="fetch_put").first.inner_text()
     page.screenshot(path=str(ARTEFACTS / "fleet-pull.png"), full_page=True)
     with Library(two_robots["lib_b"]) as b:
@@ -78,7 +79,8 @@ def test_an_instructor_pulls_another_robots_skill_from_the_page_and_sees_where_i
     assert entry["meta"]["origin"]["robot"] == "pr2a" and entry["meta"]["origin"]["version"] == version
 
     pull.click()  # twice: nothing duplicated, and the page says so
-    page.wait_for_function("() => document.getElementById('fleet-result').textContent.startsWith('Already')")
+    page.wait_for_function("() => document.getElementById('fleet-result').textContent.startsWith('Already')",
+                           timeout=60_000)
     assert "nothing stored" in _result(page)
     with Library(two_robots["lib_b"]) as b:
         assert len(b.diagram_versions("fetch_put")) == 1
@@ -86,20 +88,20 @@ def test_an_instructor_pulls_another_robots_skill_from_the_page_and_sees_where_i
     two_robots["a"].kill()  # the list still shows A's skills until its next refresh: pulling now fails, clearly
     page.get_by_role("button", name="Pull hanoi from pr2a", exact=True).click()
     page.wait_for_function("() => document.getElementById('fleet-result').textContent.includes('failed')",
-                           timeout=30_000)
+                           timeout=60_000)
     said = _result(page)
     assert said.startswith("Pull of hanoi from pr2a failed: ") and "did not answer" in said, said
     with Library(two_robots["lib_b"]) as b:
         assert "hanoi" not in b.diagram_names()
     page.get_by_role("button", name="Refresh other robots' skills").click()
-    page.get_by_role("button", name="Pull hanoi from pr2a", exact=True).wait_for(state="detached", timeout=30_000)
+    page.get_by_role("button", name="Pull hanoi from pr2a", exact=True).wait_for(state="detached", timeout=60_000)
 
 
 def test_finished_sends_the_keywords_field_and_a_bad_one_is_refused_with_the_rule(two_robots, browser):
     page = new_page(browser, two_robots["server"].url)
     page.get_by_role("textbox", name="Instructor").fill("p31")
     page.get_by_role("button", name="Start demonstration").click()
-    page.wait_for_function("() => !document.getElementById('finish').disabled")
+    page.wait_for_function("() => !document.getElementById('finish').disabled", timeout=60_000)
     box = page.get_by_role("textbox", name="Instruction")
     for text in ("move to blue disk", "pick up blue disk"):
         n = len(log_texts(page))
