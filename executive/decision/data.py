@@ -88,13 +88,19 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     so encoding costs one dictionary operation per cell.
     """
     rows = list(rows)
-    if rows and all(len(r) == 2 and r[1].__class__ is str and r[1] for r in rows):
-        parsed = [(st, o, 1.0) for st, o in rows]  # the common (state, option) form, checked in one pass
+    if not rows:
+        raise ValueError("cannot learn from no rows: give at least one (state, option)")
+    weights = None
+    if set(map(len, rows)) == {2}:  # the common (state, option) form, checked column-wise
+        states, opts = (list(c) for c in zip(*rows))
+        if set(map(type, opts)) != {str} or "" in set(opts):
+            for r in rows:
+                split_row(r)  # raises, naming the bad option
     else:
         parsed = [split_row(r) for r in rows]
-    if not parsed:
-        raise ValueError("cannot learn from no rows: give at least one (state, option)")
-    states = [st for st, _, _ in parsed]
+        states = [st for st, _, _ in parsed]
+        opts = [o for _, o, _ in parsed]
+        weights = [wt for _, _, wt in parsed]
     chosen = features is not None
     if features is None:
         names: set[str] = set().union(*states)
@@ -102,8 +108,8 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     features = tuple(features)
     if len(set(features)) != len(features):
         raise ValueError("features must be distinct")
-    opts = [o for _, o, _ in parsed]
     columns, inv = _distinct_columns(states, opts, features)
+    n_rows = len(opts)
     if inv is not None:
         opts = [o for _, o in inv[1]]
         inv = inv[0]
@@ -111,7 +117,7 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     X = np.full((n, len(features) + 1), -1, dtype=np.int64)
     domains = []
     for i, f in enumerate(features):
-        col = list(columns[i]) if columns is not None else list(map(operator.methodcaller("get", f), states))
+        col = columns[i] if columns is not None else list(map(operator.methodcaller("get", f), states))
         kinds = set(map(type, col))
         if bool in kinds and int in kinds:
             # True == 1 as dictionary keys: number (type, value) pairs instead
@@ -139,7 +145,7 @@ def encode(rows: Iterable[Sequence[Any]], features: Sequence[str] | None = None)
     X[:, -1] = [opt_index[o] for o in opts]
     if inv is not None:
         X = X[inv]
-    w = np.fromiter((wt for _, _, wt in parsed), dtype=float, count=len(parsed))
+    w = np.ones(n_rows) if weights is None else np.array(weights, dtype=float)
     return Encoded(features, tuple(domains), options, X, w)
 
 
