@@ -6,11 +6,11 @@ never adds or removes bodies after construction; undo and resets only move them.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import pybullet as p
 
+from executive.hw import refrigerator
 from executive.scenario import Fixture, MovableObject
 
 #: how far a peg's visual rod rises above its pad
@@ -24,7 +24,8 @@ class FixtureBody:
     body: int
     bottom: float  # z of the fixture's underside
     top: float  # z of the surface things rest on (bins: the inner floor)
-    door: int | None = None  # a refrigerator's door (visual only: it never blocks the robot)
+    #: a refrigerator: the articulated body (cabinet, hinged door, handle); `body` is its cabinet
+    fridge: refrigerator.Refrigerator | None = None
 
     @property
     def name(self) -> str:
@@ -37,6 +38,13 @@ class FixtureBody:
     @property
     def half_y(self) -> float:
         return self.spec.size[1] / 2
+
+    @property
+    def inner_margin(self) -> float:
+        """How far inside the footprint things can stand (a bin's or a refrigerator's walls)."""
+        if self.spec.kind == "bin":
+            return self.spec.wall
+        return refrigerator.WALL if self.fridge is not None else 0.0
 
     def contains_xy(self, x: float, y: float, shrink: float = 0.0) -> bool:
         cx, cy = self.spec.position
@@ -85,52 +93,17 @@ def build_fixture(client: int, spec: Fixture, below_top: float) -> FixtureBody:
                                        rgbaColors=[spec.colour] * 5, physicsClientId=client)
         body = p.createMultiBody(0, col, vis, [x, y, bottom + sz / 2], physicsClientId=client)
         return FixtureBody(spec, body, bottom, bottom + w)
+    if spec.kind == "refrigerator":
+        fridge = refrigerator.build(client, spec.size, spec.position, bottom, spec.yaw, spec.colour)
+        return FixtureBody(spec, fridge.body, bottom, bottom + fridge.geometry.shelf, fridge)
     col, vis = _box(client, (sx / 2, sy / 2, sz / 2), spec.colour)
     body = p.createMultiBody(0, col, vis, [x, y, bottom + sz / 2], physicsClientId=client)
-    if spec.kind == "refrigerator":
-        fb = FixtureBody(spec, body, bottom, bottom + sz)
-        fb.door = p.createMultiBody(0, -1, p.createVisualShape(
-            p.GEOM_BOX, halfExtents=[DOOR_THICKNESS / 2, _face_width(spec) / 2, sz * 0.47],
-            rgbaColor=(0.85, 0.85, 0.88, 1.0), physicsClientId=client), [x, y, bottom + sz / 2],
-            physicsClientId=client)
-        pose_door(client, fb, False)
-        return fb
     if spec.kind == "peg":
         rod = p.createVisualShape(p.GEOM_CYLINDER, radius=PEG_ROD_RADIUS, length=PEG_ROD_HEIGHT,
                                   rgbaColor=(0.35, 0.35, 0.35, 1.0), physicsClientId=client)
         # visual only: disks are solid cylinders in this model, so the rod must not collide with them
         p.createMultiBody(0, -1, rod, [x, y, bottom + sz + PEG_ROD_HEIGHT / 2], physicsClientId=client)
     return FixtureBody(spec, body, bottom, bottom + sz)
-
-
-DOOR_THICKNESS = 0.03
-
-
-def _face_width(spec: Fixture) -> float:
-    c, s = abs(math.cos(spec.yaw)), abs(math.sin(spec.yaw))
-    return c * spec.size[1] + s * spec.size[0]
-
-
-def pose_door(client: int, fb: FixtureBody, is_open: bool) -> None:
-    """Closed: flush with the front face (the one the robot faces). Open: swung 100° about the hinge
-    on the face's right edge (as the robot sees it), out of the way of the robot's station."""
-    spec = fb.spec
-    yaw = spec.yaw
-    c, s = math.cos(yaw), math.sin(yaw)
-    depth = abs(c) * spec.size[0] / 2 + abs(s) * spec.size[1] / 2
-    half_w = _face_width(spec) / 2
-    x, y = spec.position
-    # the face is at -depth along the robot's facing direction; "right" is the robot's -y
-    fx, fy = x - (depth + DOOR_THICKNESS / 2) * c, y - (depth + DOOR_THICKNESS / 2) * s
-    hx, hy = fx + half_w * s, fy - half_w * c  # hinge: the face's right edge
-    angle = math.radians(100.0) if is_open else 0.0
-    # door centre: from the hinge, half a width back toward the left, rotated about the hinge
-    lx, ly = -half_w * s, half_w * c
-    ca, sa = math.cos(-angle), math.sin(-angle)
-    cx, cy = hx + ca * lx - sa * ly, hy + sa * lx + ca * ly
-    z = fb.bottom + spec.size[2] / 2
-    p.resetBasePositionAndOrientation(fb.door, [cx, cy, z], p.getQuaternionFromEuler([0, 0, yaw - angle]),
-                                      physicsClientId=client)
 
 
 def build_object(client: int, spec: MovableObject, position: tuple[float, float, float]) -> ObjectBody:

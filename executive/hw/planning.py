@@ -93,20 +93,22 @@ def contact(world, allow: Allow = NOTHING) -> str | None:
     cid = world.client
     held_names = {h.obj for h in world.held.values()}
     grip_links = _gripper_links(world, allow.arm) if allow.arm is not None and allow.grip else frozenset()
-    names, bodies = zip(*_bodies(world, allow.ignore, held_names)) if world.fixtures or world.objects else ((), ())
-    olo, ohi = _boxes(cid, [(b, -1) for b in bodies])
+    parts = list(_bodies(world, allow.ignore, held_names))
+    names = [name for name, _, _ in parts]
+    olo, ohi = _boxes(cid, [(b, link) for _, b, link in parts])
     links = _robot_links(world)
     rlo, rhi = _boxes(cid, [(robot.body, k) for k in links])
     near = _overlaps(rlo, rhi, olo, ohi)
-    for j, (name, body) in enumerate(zip(names, bodies)):
+    for j, (name, body, olink) in enumerate(parts):
         for i in np.nonzero(near[:, j])[0]:
             link = links[i]
-            for pt in p.getClosestPoints(robot.body, body, 0.0, linkIndexA=link, physicsClientId=cid):
+            for pt in p.getClosestPoints(robot.body, body, 0.0, linkIndexA=link, linkIndexB=olink,
+                                         physicsClientId=cid):
                 if pt[8] >= 0.0:
                     continue
                 if name in allow.grip and link in grip_links:
                     continue
-                return f"robot link {robot.link_name[link]} touches {name}"
+                return f"robot link {robot.link_name[link]} touches {_label(world, name, olink)}"
     held = sorted(world.held.items())
     if not held:
         return None
@@ -120,8 +122,9 @@ def contact(world, allow: Allow = NOTHING) -> str | None:
         for j in np.nonzero(near_obs[i])[0]:
             if names[j] in allow.rest and arm == (allow.arm or arm):
                 continue
-            if any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, bodies[j], 0.0, physicsClientId=cid)):
-                return f"held {h.obj} touches {names[j]}"
+            _, body, olink = parts[j]
+            if any(pt[8] < 0.0 for pt in p.getClosestPoints(hb, body, 0.0, linkIndexB=olink, physicsClientId=cid)):
+                return f"held {h.obj} touches {_label(world, names[j], olink)}"
         mine = _gripper_links(world, arm)
         for k in np.nonzero(near_robot[i])[0]:
             link = links[k]
@@ -164,13 +167,29 @@ def _robot_links(world) -> list[int]:
     return cached
 
 
-def _bodies(world, ignore: frozenset[str], held: set[str]) -> Iterator[tuple[str, int]]:
+def _bodies(world, ignore: frozenset[str], held: set[str]) -> Iterator[tuple[str, int, int]]:
+    """(name, body, link) of everything the robot may touch; an articulated fixture (a refrigerator)
+    is one entry per colliding link (its door swings outside the cabinet's box), all under its name."""
     for name, fb in world.fixtures.items():
-        if name not in ignore:
-            yield name, fb.body
+        if name in ignore:
+            continue
+        if fb.fridge is not None:
+            for link in fb.fridge.links:
+                yield name, fb.body, link
+        else:
+            yield name, fb.body, -1
     for name, ob in world.objects.items():
         if name not in ignore and name not in held:
-            yield name, ob.body
+            yield name, ob.body, -1
+
+
+def _label(world, name: str, link: int) -> str:
+    """What a contact sentence calls the part touched: the fixture's name, or its door ("refrigerator
+    door": the closed door is what stands between the arm and what is inside)."""
+    fb = world.fixtures.get(name)
+    if fb is not None and fb.fridge is not None and link >= 0:
+        return f"{name} door"
+    return name
 
 
 def obstacle(reason: str, arm: str | None = None) -> str:
@@ -188,6 +207,8 @@ def obstacle(reason: str, arm: str | None = None) -> str:
 
 def _touched_name(world, reason: str) -> str:
     what = reason.rsplit(" touches ", 1)[-1].removeprefix("held ")
+    if what not in world.objects and what.endswith(" door") and what[:-5] in world.fixtures:
+        what = what[:-5]  # a refrigerator's door is part of the refrigerator
     return what if what in world.objects or what in world.fixtures else "\0"
 
 
@@ -200,9 +221,11 @@ def scope(world):
     base = robot.base()
     held = dict(world.held)
     poses = {n: world.object_pose(n) for n in world.objects}  # a grasp tried in planning moves its object
+    doors = world.door_angles()  # a door swing tried in planning turns the door
     try:
         yield
     finally:
+        world.set_door_angles(doors)
         robot.set_base(*base)
         for a, q in zip(robot.ARMS, joints):
             robot.set_arm_q(a, q)

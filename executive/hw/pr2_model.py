@@ -224,19 +224,26 @@ def urdf_text() -> str:
 _WRITTEN: dict[str, str] = {}
 
 
-def urdf_path() -> str:
-    """A file holding `urdf_text()` (PyBullet loads only from files), private to this process.
+def private_file(filename: str, text: str) -> str:
+    """A file holding `text` (PyBullet loads URDFs only from files), private to this process.
 
-    Written once per process into a fresh directory only this user can read (`mkdtemp`, mode
-    0700) and removed at exit: a file someone planted at a predictable temp path is never loaded.
+    Written once per process and text into a fresh directory only this user can read (`mkdtemp`,
+    mode 0700) and removed at exit: a file someone planted at a predictable temp path is never
+    loaded. Every model the simulator loads from a file (the robot, an articulated fixture) comes
+    through here.
     """
-    text = urdf_text()
-    path = _WRITTEN.get(text)
+    key = f"{filename}\0{text}"
+    path = _WRITTEN.get(key)
     if path is None or not os.path.exists(path):
-        directory = tempfile.mkdtemp(prefix="executive-pr2-")
+        directory = tempfile.mkdtemp(prefix="executive-model-")
         atexit.register(shutil.rmtree, directory, ignore_errors=True)
-        path = os.path.join(directory, "pr2.urdf")
+        path = os.path.join(directory, filename)
         with open(path, "w") as f:
             f.write(text)
-        _WRITTEN[text] = path
+        _WRITTEN[key] = path
     return path
+
+
+def urdf_path() -> str:
+    """The robot's URDF (`urdf_text()`) as a private file (`private_file`)."""
+    return private_file("pr2.urdf", urdf_text())

@@ -24,6 +24,7 @@ class Pose:
     base: tuple[float, float, float]
     held: dict
     held_poses: dict
+    doors: dict  # refrigerator → hinge angle (a door swung by the hand moves with it)
 
 
 def record(world) -> Pose:
@@ -31,7 +32,7 @@ def record(world) -> Pose:
     n = p.getNumJoints(robot.body, physicsClientId=world.client)
     joints = tuple(s[0] for s in p.getJointStates(robot.body, list(range(n)), physicsClientId=world.client))
     held_poses = {h.obj: tuple(map(tuple, world.object_pose(h.obj))) for h in world.held.values()}
-    return Pose(joints, robot.base(), dict(world.held), held_poses)
+    return Pose(joints, robot.base(), dict(world.held), held_poses, world.door_angles())
 
 
 def restore(world, pose: Pose) -> None:
@@ -40,6 +41,7 @@ def restore(world, pose: Pose) -> None:
     for j, q in enumerate(pose.joints):
         p.resetJointState(robot.body, j, q, physicsClientId=world.client)
     robot.hold()
+    world.set_door_angles(pose.doors)
     was = {h.obj for h in world.held.values()}
     world.held.clear()
     world.held.update(pose.held)

@@ -23,6 +23,7 @@ from executive.hw import domain as domains
 from executive.hw import rules
 from executive.hw.bodies import FixtureBody, ObjectBody, build_fixture, build_object
 from executive.hw.pr2 import PR2
+from executive.hw.refrigerator import Refrigerator
 from executive.scenario import Scenario, ScenarioError
 
 PHYSICS_DT = 1.0 / 240.0
@@ -54,6 +55,7 @@ class Snapshot:
     robot_at: str | None
     sim_time: float
     domain_states: dict[str, object] = field(default_factory=dict)
+    doors: dict[str, float] = field(default_factory=dict)  # refrigerator → hinge angle (rad)
 
 
 class World:
@@ -257,8 +259,8 @@ class World:
             return [(cx, cy)]
         # candidate spots on a grid inside the fixture, nearest the robot's reach first
         fx, fy = ob.footprint
-        inner_x = fb.half_x - (fb.spec.wall if fb.spec.kind == "bin" else 0.0) - fx / 2 - 0.005
-        inner_y = fb.half_y - (fb.spec.wall if fb.spec.kind == "bin" else 0.0) - fy / 2 - 0.005
+        inner_x = fb.half_x - fb.inner_margin - fx / 2 - 0.005
+        inner_y = fb.half_y - fb.inner_margin - fy / 2 - 0.005
         # bins: slots a box apart; open surfaces: a fine grid, so an object can go right beside another
         pitch = max(fx, fy) + 0.015 if fb.spec.kind == "bin" else 0.025
         nx = max(1, int(2 * max(inner_x, 0) / pitch) + 1)
@@ -300,7 +302,9 @@ class World:
 
         It faces the fixture's `yaw` (an object: the yaw of the fixture it rests on) and stands
         `standoff` behind the work point: an object's centre, a small fixture's centre, or a point
-        0.12 m inside the near edge of a deep one (a table, a counter, a refrigerator).
+        0.12 m inside the near edge of a deep one (a table, a counter, a refrigerator). A refrigerator's
+        station is moved a little back and to the handle's side (`Refrigerator.station_offset`), so the
+        ready pose's hands clear the closed door's handle and the elbows clear the open door.
         """
         if name == HOME:
             hx, hy, hyaw = self.scenario.robot.home
@@ -321,6 +325,9 @@ class World:
             depth = abs(c) * fb.half_x + abs(s) * fb.half_y
             inset = max(depth - 0.12, 0.0)
             x, y = x - inset * c, y - inset * s
+            if fb.fridge is not None:  # clear of the door's handle closed and of the door open
+                back, left = fb.fridge.station_offset()
+                x, y = x - back * c - left * s, y - back * s + left * c
         return (float(x - standoff * math.cos(yaw)), float(y - standoff * math.sin(yaw)), float(yaw))
 
     def in_reach(self, name: str) -> bool:
@@ -407,6 +414,23 @@ class World:
         bodies += [ob.body for n, ob in self.objects.items() if n not in exclude and self.holder_of(n) is None]
         return bodies
 
+    # -- articulated fixtures (refrigerator doors) ---------------------------------------------------
+    @property
+    def doors(self) -> dict[str, Refrigerator]:
+        """Every fixture with a hinged door, by name (fixed once the world is built)."""
+        doors = self.__dict__.get("_doors")
+        if doors is None:
+            doors = self._doors = {n: fb.fridge for n, fb in self.fixtures.items() if fb.fridge is not None}
+        return doors
+
+    def door_angles(self) -> dict[str, float]:
+        return {n: f.angle() for n, f in self.doors.items()}
+
+    def set_door_angles(self, angles: dict[str, float]) -> None:
+        doors = self.doors
+        for n, a in angles.items():
+            doors[n].set_angle(a)
+
     def body_name(self, body: int) -> str:
         return self._body_names.get(body, "floor" if body == self.floor else f"body {body}")
 
@@ -444,7 +468,7 @@ class World:
         n = p.getNumJoints(self.robot.body, physicsClientId=self.client)
         joints = tuple(p.getJointState(self.robot.body, j, physicsClientId=self.client)[0] for j in range(n))
         return Snapshot(bodies, joints, self.robot.base(), dict(self.held), self.robot_at, self.sim_time,
-                        {k: domains.copy_state(v) for k, v in self.domain_states.items()})
+                        {k: domains.copy_state(v) for k, v in self.domain_states.items()}, self.door_angles())
 
     def restore(self, snap: Snapshot) -> None:
         for body, (pos, orn) in snap.bodies.items():
@@ -454,6 +478,7 @@ class World:
         for j, qj in enumerate(snap.robot_joints):
             p.resetJointState(self.robot.body, j, qj, physicsClientId=self.client)
         self.robot.hold()  # restoring joints does not restore motor targets (DESIGN.md)
+        self.set_door_angles(snap.doors)
         self.held = dict(snap.held)
         self.robot_at = snap.robot_at
         self.sim_time = snap.sim_time

@@ -17,7 +17,6 @@ KITCHEN = domain.register(domain.Domain(
     name=state.NAME,
     state=state.init,
     advance=state.advance,
-    restored=state.show_doors,
     features={"kitchen": perception.features, "doors": perception.door_features},
     goals={"recipe": recipes.recipe_unmet},
     goal_values={"recipe": tuple(recipes.RECIPES)},

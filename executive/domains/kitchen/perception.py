@@ -53,7 +53,8 @@ def features(world: World) -> dict[str, str | bool | int]:
 
 
 def door_features(world: World) -> dict[str, str | bool | int]:
-    """Each refrigerator → `open` / `closed`."""
+    """Each refrigerator → `open` / `closed`, read from its door's hinge angle (open past
+    `refrigerator.OPEN_THRESHOLD`, 45°: an arm fits through)."""
     if not active(world):
         return {}
-    return {name: "open" if is_open else "closed" for name, is_open in state(world).doors.items()}
+    return {name: "open" if fridge.is_open() else "closed" for name, fridge in world.doors.items()}

@@ -171,7 +171,9 @@ def openable(b: Bound) -> Verdict:
 
 
 def _door_is(b: Bound, is_open: bool) -> bool:
-    return state(b.world).doors.get(b.obj) is is_open
+    """Read from the door's hinge angle in the simulator (perception), not from a remembered flag."""
+    fridge = b.world.doors.get(b.obj)
+    return fridge is not None and fridge.is_open() is is_open
 
 
 @predicate

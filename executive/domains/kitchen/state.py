@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from executive.hw.bodies import pose_door
 from executive.hw.world import World
 from executive.language import amount_value
 
@@ -81,7 +80,7 @@ class KitchenState:
     #: container → ingredient → tablespoons
     contents: dict[str, dict[str, Fraction]]
     switches: dict[str, bool]  # stove → on
-    doors: dict[str, bool]  # refrigerator → open
+    doors: list[str]  # refrigerators (open or closed is their hinge angle, read from the simulator)
     hot: dict[str, bool]  # container → on a lit stove (at the last advance)
     stirred: dict[str, bool]  # container → stirred since the last addition
     #: the pot the recipe cooks in: the empty container that starts on a stove (else the first empty one)
@@ -118,7 +117,7 @@ def init(world: World) -> KitchenState | None:
     pan = next((o.name for o in empty if sc.fixture(o.on).kind == "stove"), empty[0].name if empty else None)
     return KitchenState(
         contents={o.name: {i: to_tbsp(a) for i, a in o.contents.items()} for o in containers},
-        switches={name: False for name in switches}, doors={name: False for name in doors},
+        switches={name: False for name in switches}, doors=doors,
         hot={o.name: False for o in containers}, stirred={o.name: False for o in containers},
         pan=pan, synced=world.sim_time)
 
@@ -291,17 +290,7 @@ def switch(world: World, fixture: str, on: bool) -> None:
     advance(world)
 
 
-def set_door(world: World, fixture: str, open_: bool) -> None:
-    state(world).doors[fixture] = open_
+def log_door(world: World, fixture: str, open_: bool) -> None:
+    """Record that a door was opened or closed (the recipe log); the door itself is a hinged body
+    whose angle the motion changed."""
     state(world).log.append(Door(_t(world), fixture, open_))
-    show_doors(world)
-
-
-def show_doors(world: World) -> None:
-    """Pose every door body as the state says (after a change, and after undo)."""
-    if not active(world):
-        return
-    for name, is_open in state(world).doors.items():
-        fb = world.fixtures[name]
-        if fb.door is not None:
-            pose_door(world.client, fb, is_open)

@@ -1,10 +1,11 @@
-"""`open X`, `close X`: a refrigerator's door (reach its handle)."""
+"""`open X`, `close X`: a refrigerator's door, a hinged link the gripper swings by its handle
+(`executive/hw/door.py`); whether it is open is read from the hinge's angle."""
 
 from __future__ import annotations
 
 import executive.domains.kitchen.predicates  # noqa: F401  (registers the predicates this spec names)
-from executive.domains.kitchen.skills.common import press
-from executive.domains.kitchen.state import set_door
+from executive.domains.kitchen.state import log_door
+from executive.hw.door import door_motion
 from executive.hw.motion import Motion
 import executive.skills.predicates  # noqa: F401  (registers the generic predicates this spec names)
 from executive.skills.bound import Bound
@@ -32,13 +33,18 @@ CLOSE = SkillSpec(
 )
 
 
+def _swing(b: Bound, open_: bool) -> Motion:
+    world, name = b.world, b.obj
+    motion = door_motion(world, name, open_, lambda: log_door(world, name, open_))
+    b.gripper = "right gripper"
+    return motion
+
+
 @skill(OPEN)
 def plan_open(b: Bound) -> Motion:
-    world, name = b.world, b.obj
-    return press(b, "handle", lambda: set_door(world, name, True))
+    return _swing(b, True)
 
 
 @skill(CLOSE)
 def plan_close(b: Bound) -> Motion:
-    world, name = b.world, b.obj
-    return press(b, "handle", lambda: set_door(world, name, False))
+    return _swing(b, False)
