@@ -13,6 +13,7 @@ import heapq
 import math
 
 import numpy as np
+import pybullet as p
 
 from executive.hw.pr2_model import BASE_COLLISION_SIZE
 
@@ -35,6 +36,10 @@ def _obstacles(world) -> list[tuple[float, float, float, float, float]]:
             continue
         tall = fb.spec.size[2] >= TALL
         out.append((*fb.spec.position, fb.half_x, fb.half_y, ARM_MARGIN if tall else 0.0))
+        if fb.fridge is not None and fb.fridge.angle() > 0.05:  # a door standing open is in the way too
+            lo, hi = p.getAABB(fb.body, fb.fridge.hinge, physicsClientId=world.client)
+            out.append(((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2,
+                        ARM_MARGIN))
     return out
 
 

@@ -91,7 +91,7 @@ def urdf_text(g: Geometry, colour) -> str:
         Shape("box", (2 * d - t, w - 2 * t, t), (-t / 2, 0, h - t / 2), color=body),      # roof
         # the solid lower part (a freezer drawer's volume); its top is the shelf
         Shape("box", (2 * d - t, w - 2 * t, g.shelf), (-t / 2, 0, g.shelf / 2), color=body),
-        Shape("box", (2 * d - 2 * t, w - 2 * t, 0.004), (-t, 0, g.shelf - 0.002), color=trim,
+        Shape("box", (2 * d - 2 * t, w - 2 * t, 0.002), (-t, 0, g.shelf + 0.0015), color=trim,
               collide=False),                                                             # the shelf's face
     ]
     hx, hy = g.hinge
