@@ -173,7 +173,9 @@ def route_motion(world: World, target: tuple[float, float, float], *, ignore: se
     try:
         poses = route(world, start, target)
     except NoRoute as exc:
-        raise Unreachable(f"{exc} to {where}") from exc
+        open_doors = [n for n, f in world.doors.items() if f.angle() > 0.05]
+        hint = "".join(f" (the {n}'s door stands open: closing it may clear the way)" for n in open_doors)
+        raise Unreachable(f"{exc} to {where}{hint}") from exc
     allow = _allow(ignore)
     legs: list[Callable[[], Iterator[None]]] = []
     with planning.scope(world):
