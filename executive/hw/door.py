@@ -28,7 +28,7 @@ import numpy as np
 from executive.hw import motion as mo
 from executive.hw import planning
 from executive.hw.planning import Allow, NoPath
-from executive.hw.refrigerator import OPEN_ANGLE, Refrigerator
+from executive.hw.refrigerator import HANDLE_BAR, OPEN_ANGLE, Refrigerator
 from executive.hw.world import World
 
 SWING_STEP = 0.06   # rad of door per slice
@@ -95,15 +95,19 @@ def _held_q(world: World, fridge: Refrigerator, angle: float, seed: np.ndarray |
 
 
 def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], allow: Allow,
-           ends=None) -> list[tuple[float, tuple[float, float, float], np.ndarray]]:
+           ends=None, start=None) -> list[tuple[float, tuple[float, float, float], np.ndarray]]:
     """(angle, base pose, arm joints) per slice along `angles`, the other arm at the ready pose.
     `ends(angle, q)` must accept the first and the last slice's arm (the hand can get on and off the
-    handle there)."""
+    handle there); `start` (base pose, arm joints): the hand already holds the handle there."""
     out: list[tuple[float, tuple[float, float, float], np.ndarray]] = []
     other = "left" if ARM == "right" else "right"
     world.robot.set_arm_q(other, world.robot.home_q(other))
     world.follow_held()
     prev_base, prev_q = None, None
+    if start is not None:
+        prev_base, prev_q = start
+        out.append((angles[0], *start))
+        angles = angles[1:] or angles
     for angle in angles:
         fridge.set_angle(angle)
         gx, gy, gyaw = _guide(fridge, angle)
@@ -122,7 +126,8 @@ def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], a
             world.robot.set_arm_q(ARM, world.robot.home_q(ARM) if prev_q is None else prev_q)
             world.follow_held()
             q = _held_q(world, fridge, angle, prev_q, allow)
-            if q is not None and ends is not None and angle in (angles[0], angles[-1]) and not ends(angle, q):
+            at_end = angle == angles[-1] or (angle == angles[0] and start is None)
+            if q is not None and ends is not None and at_end and not ends(angle, q):
                 q = None
             if q is not None:
                 found = (base, q)
@@ -158,31 +163,41 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
                              f"the {ARM} hand free (put it down first)")
     start_angle = fridge.angle()
     goal = OPEN_ANGLE if open_ else 0.0
-    station = world.robot.base()
+    start = world.robot.base()
+    # a halted swing left the hand on the handle: the swing goes on from there
+    holding = math.dist(world.robot.tool_pose(ARM)[0], fridge.handle_point(start_angle)) < 0.01 and \
+        world.robot.gripper_gap(ARM) < 2 * _BAR_GRIP
+    # back to where the robot stood afterwards (its station, when a halted swing left it beside the door)
+    station = _station(world, name) if holding else start
     free = mo._allow()
     grip = Allow(grip=frozenset({name}), arm=ARM)
     legs: list = []
     with planning.scope(world):
         for arm in world.robot.ARMS:  # the ready pose first, as before any drive
+            if holding and arm == ARM:
+                continue
             q, home = world.robot.arm_q(arm), world.robot.home_q(arm)
             if float(np.max(np.abs(q - home))) > 1e-6:
                 path = mo._plan(planning.arm_path, world, arm, q, home, free, what=f"the ready pose of the {arm} arm")
                 legs.append(mo._leg_joint(world, arm, path, free))
             world.robot.set_arm_q(arm, home)
             world.follow_held()
-        arms = {a: world.robot.home_q(a) for a in world.robot.ARMS}
+
         def ends(angle: float, q: np.ndarray) -> bool:  # the hand gets on and off the handle here
             return _off_path(world, fridge, angle, q, free) is not None
 
         try:
-            swing = _swing(world, fridge, name, _angles(start_angle, goal), grip, ends)
+            swing = _swing(world, fridge, name, _angles(start_angle, goal), grip, ends,
+                           start=(start, world.robot.arm_q(ARM)) if holding else None)
         except NoPath as exc:
             raise mo.Unreachable(str(exc)) from exc
         first_angle, first_pose, q_first = swing[0]
-        fridge.set_angle(first_angle)
-        world.robot.set_base(*first_pose)
-        onto = list(reversed(_off_path(world, fridge, first_angle, q_first, free)))
-        away_in, untuck, drive_in = _clear_away(world, first_pose, onto[0], station, free, f"the {name}'s handle")
+        onto, untuck, drive_in, away_in = [], [], [], start
+        if not holding:
+            fridge.set_angle(first_angle)
+            world.robot.set_base(*first_pose)
+            onto = list(reversed(_off_path(world, fridge, first_angle, q_first, free)))
+            away_in, untuck, drive_in = _clear_away(world, first_pose, onto[0], start, free, f"the {name}'s handle")
         last_angle, last_pose, q_last = swing[-1]
         fridge.set_angle(last_angle)
         world.robot.set_base(*last_pose)
@@ -190,19 +205,19 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
         away_out, tuck, drive_out = _clear_away(world, last_pose, off[-1], station, free,
                                                 f"back from the {name}'s door")
     drive_in = _reverse(drive_in, away_in)
-    step_in = mo._base_poses(away_in, first_pose)
+    step_in = mo._base_poses(away_in, first_pose) if not holding else []
     step_out = mo._base_poses(last_pose, away_out)
 
     def slices() -> Iterator[None]:
         for leg in legs:
             yield from leg()
-        fridge.set_angle(first_angle)
-        yield from mo._run_base(world, drive_in, free)
-        yield from mo._gripper_slices(world, ARM, 0.09, 2)
-        yield from mo._leg_joint(world, ARM, list(reversed(untuck)), free)()
-        yield from mo._run_base(world, step_in, free)
-        yield from mo._leg_path(world, ARM, onto[1:], free, mo.CART_SPEED, GRIP_BACK)()
-        yield from mo._gripper_slices(world, ARM, _BAR_GRIP, 2)
+        if not holding:
+            yield from mo._run_base(world, drive_in, free)
+            yield from mo._gripper_slices(world, ARM, 0.09, 2)
+            yield from mo._leg_joint(world, ARM, list(reversed(untuck)), free)()
+            yield from mo._run_base(world, step_in, free)
+            yield from mo._leg_path(world, ARM, onto[1:], free, mo.CART_SPEED, GRIP_BACK)()
+            yield from mo._gripper_slices(world, ARM, _BAR_GRIP, 2)
         prev = swing[0]
         for angle, base, q in swing[1:]:
             fridge.set_angle(angle)
@@ -226,13 +241,22 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
     return mo.Motion(world, slices(), f"{verb} the {name} with the {ARM} arm")
 
 
-from executive.hw.refrigerator import HANDLE_BAR  # noqa: E402
-
 _BAR_GRIP = HANDLE_BAR + 0.002  # the fingers close on the bar's sides (kinematic hold)
 
 
 def _pre_point(fridge: Refrigerator, angle: float) -> np.ndarray:
     return np.asarray(fridge.handle_point(angle)) - GRIP_BACK * fridge.pull_direction(angle)
+
+
+def _station(world: World, name: str) -> tuple[float, float, float]:
+    """The fixture's station, or as little behind it as the floor's clearance needs (as `move to`)."""
+    from executive.hw.navigation import pose_clear
+    x, y, yaw = world.station(name)
+    for back in (0.0, 0.04, 0.08, 0.12, 0.16):
+        px, py = x - back * math.cos(yaw), y - back * math.sin(yaw)
+        if pose_clear(world, px, py, yaw):
+            return (px, py, yaw)
+    return (x, y, yaw)
 
 
 def _reverse(poses, start):
@@ -266,8 +290,8 @@ def _drive(world: World, a, b, arms, allow: Allow, what: str):
 
 def _clear_away(world: World, pose, q_off: np.ndarray, station, allow: Allow, what: str):
     """Where the base steps back to from `pose` (the arm held still at `q_off`, just off the handle)
-    until the arm can tuck to the ready pose and the base drive to `station`; returns that base pose
-    and the tuck path. Raises Unreachable naming what is in the way."""
+    until the arm can tuck to the ready pose and the base drive to `station`; returns that base pose,
+    the tuck path and the drive's slices. Raises Unreachable naming what is in the way."""
     other = "left" if ARM == "right" else "right"
     held_still = {ARM: q_off, other: world.robot.home_q(other)}
     home = {a: world.robot.home_q(a) for a in world.robot.ARMS}

@@ -64,6 +64,7 @@ def test_the_door_is_a_revolute_link_with_limits_and_a_handle(kitchen):
         p.removeBody(body, physicsClientId=cid)
 
 
+@pytest.mark.slow
 def test_open_swings_the_door_past_the_threshold_and_close_brings_it_back(kitchen):
     world, start = kitchen
     world.restore(start)
@@ -117,6 +118,7 @@ def test_the_state_is_read_from_the_joint_angle_not_a_flag(kitchen):
     assert fridge.angle() == pytest.approx(0.0, abs=1e-6)
 
 
+@pytest.mark.slow
 def test_undo_puts_the_door_back(kitchen):
     world, start = kitchen
     world.restore(start)
@@ -148,3 +150,27 @@ def test_what_is_behind_the_closed_door_cannot_be_picked_until_it_is_opened():
         assert _run(world, "close refrigerator", contacts).status == "success"
         assert perceive(world)["refrigerator"] == "closed"
         assert contacts == []
+
+
+@pytest.mark.slow
+def test_a_swing_halted_half_way_can_be_finished_or_undone(kitchen):
+    """Halted with the hand on the handle and the door half open (the base beside the door, the door
+    over the station): `close` swings it back from there, and the robot can go on."""
+    world, start = kitchen
+    world.restore(start)
+    fridge = world.doors["refrigerator"]
+    assert _run(world, "move to refrigerator").status == "success"
+    run = SkillRun(world, parse("open refrigerator", world.scenario.lexicon()))
+    assert run.start() == "running"
+    while fridge.angle() < 0.8:
+        assert run.step() == "running"
+    run.halt()
+    assert run.status == "failed" and 0.8 <= fridge.angle() < refrigerator.OPEN_ANGLE
+    contacts: list[str] = penetrations(world)
+    close = _run(world, "close refrigerator", contacts)
+    assert close.status == "success", close.reason
+    assert fridge.angle() == pytest.approx(0.0, abs=1e-6)
+    for text in ("move to refrigerator", "open refrigerator", "close refrigerator", "move to counter"):
+        assert _run(world, text, contacts).status in ("success", "refused"), text
+    assert _run(world, "move to placemat 1", contacts).status == "success"
+    assert contacts == []

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 from executive.domains.kitchen.state import NAME, KitchenState, active, pour_quantities, state
 from executive.hw.world import World
 from executive.skills.bound import Bound, Verdict
+from executive.skills.predicates import at
 from executive.skills.registry import predicate
 
 OK: Verdict = (True, "")
@@ -194,3 +197,21 @@ def door_opened(b: Bound) -> Verdict:
 @predicate
 def door_closed(b: Bound) -> Verdict:
     return OK if _door_is(b, False) else (False, f"the {b.object} did not close")
+
+
+@predicate
+def at_door(b: Bound) -> Verdict:
+    """At the refrigerator's station, or still where a door swing left the base (a halted `open`
+    stops with the base beside the door, where the door itself may stand on the station: the robot
+    must be able to finish or undo the swing from there)."""
+    ok, reason = at(b.world, b.obj)
+    fridge = b.world.doors.get(b.obj)
+    if ok or fridge is None:
+        return ok, reason
+    x, y, yaw = b.world.robot.base()
+    hx, hy = fridge.to_world(*fridge.geometry.hinge)
+    turned = abs((yaw - fridge.yaw + math.pi) % (2 * math.pi) - math.pi)
+    if math.hypot(x - hx, y - hy) <= 1.6 * fridge.geometry.width + 0.3 and turned <= 0.5:
+        return OK
+    return ok, reason
+
