@@ -154,8 +154,10 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
 
     Legs: both arms to the ready pose; the base from the station to where the arm can reach out;
     the arm out; the base to the door pose; the hand onto the handle; the swing; the hand off the
-    handle; the base a step back; the arm to the ready pose; the base back to where it started. `effect` runs when the swing is done (a halted motion changes nothing
-    symbolic). Raises Unreachable (with the obstacle) when any leg is blocked.
+    handle; the base a step back; the arm to the ready pose; the base back to where it started.
+    A swing halted half-way (the hand still on the handle) goes on from where it stopped and ends at
+    the station. `effect` runs when the swing is done (a halted motion changes nothing symbolic).
+    Raises Unreachable (with the obstacle) when any leg is blocked.
     """
     fridge = world.doors[name]
     if world.held.get(ARM) is not None:
