@@ -1,19 +1,23 @@
 """The teaching page's latency and the camera's cost, measured side by side in one run (issue 9, acceptance 8).
 
-    python bench/gui.py [--n 40] [--moves 6]
+    python bench/gui.py [--n 30] [--moves 6] [--seconds 8]
 
-Rows:
-- page click -> ack shown: from the Send click handler in a real headless Chromium to the ack entry in
-  the page's log (WebSocket -> page server -> Zenoh -> daemon -> feedback -> server -> page);
-- raw Zenoh client instruction -> ack: LinkClient in this process, same daemon, same instructions,
-  interleaved with the page's;
-- a plain WebSocket client of the page server (no browser) -> ack: what the server's hop costs alone;
-- camera frame age: from the daemon's render (the frame's attachment) to the image shown by the page
-  (onload) and to a raw Zenoh subscriber, while the robot moves at 1x real time;
-- camera cost: the daemon's render + PNG time per frame, and the same motion script's wall time with
-  the camera on and off (`run --no-camera`), at speed 0 (as fast as possible: the camera's whole cost
-  shows) and at the default speed 3 (paced: what a person sees).
-Targets: page ack <= 3x the raw client's, frames <= 500 ms old.
+One daemon (speed 0) and its page server; four clients take turns, one instruction each per round,
+every instruction a real move, SETTLE s of quiet before each:
+- raw Zenoh client: LinkClient in this process, from sending the instruction to its ack;
+- page, quiet: one real click on Send in headless Chromium (mouse down/up through Chromium's input
+  pipeline, nothing else from Playwright until the outcome is in), timed by the page's own clocks:
+  from the click event's timeStamp (when the browser took the input) to the ack entry in the DOM (a
+  MutationObserver) and to the start of the frame that paints it (the next requestAnimationFrame).
+  This is the acceptance figure: what a person's click costs;
+- a plain WebSocket client of the page server (no browser): what the server's hop costs alone;
+- Playwright-driven: `page.click('#send')` then `wait_for_function` (polling every animation frame)
+  until the ack is in the log, timed in this process, and the same clicks by the page's clocks: what
+  driving and watching the page with Playwright adds, to the figure and to the page itself.
+Camera rows: frame age from the daemon's render (the frame's attachment) to the image shown by the
+page (onload) and to a raw Zenoh subscriber, while the robot moves at 1x; render + PNG per frame; the
+same motion script's wall time with the camera on and off (`run --no-camera`) at speed 0 and 3.
+Targets: page ack <= 3x the raw client's (medians), frames <= 500 ms old.
 """
 
 from __future__ import annotations
@@ -44,6 +48,11 @@ PAIR = ("move to left peg", "move to right peg")
 #: s of quiet before each timed instruction, for both clients alike: a person clicks when the last step's
 #: state, camera frame and log lines have arrived, not in the same millisecond
 SETTLE = 0.25
+#: s the pointer rests on Send before the press, and s the button is held down: a hand's click has
+#: both (Playwright's `mouse.click` moves, presses and releases within a millisecond, so the frames the
+#: hover and the press start were still being drawn when the release came, and it waited for them)
+HOVER = 0.05
+PRESS = 0.08
 
 
 def free_port() -> int:
@@ -154,14 +163,19 @@ def wait_success(page, text: str, timeout: float = 60.0) -> None:
 def page_quiet(page, send_box: dict, text: str) -> tuple[float, float]:
     """A click as a person makes it, the page left alone while it is answered.
 
-    One real input event through Chromium's input pipeline (mouse down/up on Send's centre, via CDP
-    Input.dispatchMouseEvent: no actionability checks, scrolling or waits), then nothing from
+    One real click through Chromium's input pipeline (the pointer moved onto Send's centre, rests HOVER s,
+    the button pressed PRESS s, via CDP Input.dispatchMouseEvent: no actionability checks, scrolling or
+    waits), then nothing from
     Playwright until the outcome is in: the page's own clocks say when the click happened and when
     its ack was in the DOM and in a frame. Returns (click -> ack in the DOM, click -> ack's frame) in s."""
     mark(page)
     page.fill("#instruction", text)
     clicks = page.evaluate("benchProbe.clicks.length")
-    page.mouse.click(send_box["x"] + send_box["width"] / 2, send_box["y"] + send_box["height"] / 2)
+    page.mouse.move(send_box["x"] + send_box["width"] / 2, send_box["y"] + send_box["height"] / 2)
+    time.sleep(HOVER)
+    page.mouse.down()
+    time.sleep(PRESS)
+    page.mouse.up()  # the click: its event's timeStamp is this release
     time.sleep(0.15)  # quiet: no CDP traffic while the ack travels
     wait_success(page, text)
     return page_clocks(page, clicks, text)
@@ -169,8 +183,10 @@ def page_quiet(page, send_box: dict, text: str) -> tuple[float, float]:
 
 def page_clocks(page, clicks: int, text: str) -> tuple[float, float]:
     """The page's own clocks for click number `clicks`: (click -> ack in the DOM, -> ack's frame), s."""
-    click, ack = page.evaluate(
-        "([k, t]) => [benchProbe.clicks[k], benchProbe.acks.filter(a => a.text.includes(t)).pop()]", [clicks, text])
+    click, ack = page.wait_for_function(  # once the ack's frame has begun too (after the timed part)
+        """([k, t]) => { const a = benchProbe.acks.filter(a => a.text.includes(t)).pop();
+                        return a && a.frame !== null && [benchProbe.clicks[k], a]; }""", arg=[clicks, text],
+        polling=20, timeout=30_000).json_value()
     assert click is not None and click["text"] == text, click
     assert ack is not None and ack["dom"] > click["at"] and ack["frame"] is not None, (click, ack)
     return (ack["dom"] - click["at"]) / 1e3, (ack["frame"] - click["at"]) / 1e3
@@ -303,7 +319,7 @@ def motion_time(moves: int, speed: float, camera: bool) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=40, help="instructions per client (default 40)")
+    ap.add_argument("--n", type=int, default=30, help="instructions per client (default 30)")
     ap.add_argument("--moves", type=int, default=6, help="moves in the camera-cost script (default 6)")
     ap.add_argument("--seconds", type=float, default=8.0, help="seconds of motion for frame ages (default 8)")
     args = ap.parse_args()

@@ -589,6 +589,10 @@ function wire() {
       if (!a.ok) addEntry("error", "error", `look ${dir}: ${a.error}`);
     });
   }
+  // Send (and Enter in the box, whose implicit submission clicks Send) sends from the click itself:
+  // letting the form submit first runs the browser's form-submission work (a forced style and layout,
+  // ~0.2 ms, measured) before the instruction leaves
+  $("send").addEventListener("click", (ev) => { ev.preventDefault(); sendInstruction(); });
   $("typed").addEventListener("submit", (ev) => { ev.preventDefault(); sendInstruction(); });
   $("instruction").addEventListener("input", onTyping);
   $("clear").addEventListener("click", () => { page.builder = { verb: null, words: [], answer: null }; $("instruction").value = ""; renderBuilder(); });
