@@ -205,33 +205,39 @@ class FamilyScorer:
         return out
 
     def prefill_pairs(self, nodes: Sequence[int]) -> None:
-        """Cache child | {parent} for every ordered pair of distinct nodes (BIC), counted in one
-        bincount per chunk of pairs: hill climbing's first delta matrix. A one-parent family's
-        parent term (Σ N_j log N_j) is the parent's own, computed once per node."""
+        """Cache child | {parent} for every ordered pair of distinct nodes (BIC): hill climbing's
+        first delta matrix. LL(j | i) = T(i, j) − T(i) with T(A) = Σ N log N over A's observed
+        configurations, so each unordered pair's joint term is counted once (one bincount per
+        chunk of pairs) and serves both directions; T(i) is the node's own."""
         if self.kind != "bic":
             return
         nodes = [int(v) for v in nodes]
-        pairs = [(j, i) for j in nodes for i in nodes if i != j and (j, (i,)) not in self._cache]
-        if len(pairs) < 2:
+        need = [(j, i) for j in nodes for i in nodes if i != j and (j, (i,)) not in self._cache]
+        if len(need) < 2:
             return
-        ch = np.array([j for j, _ in pairs], dtype=np.int64)
-        pa = np.array([i for _, i in pairs], dtype=np.int64)
+        pairs = sorted({(min(i, j), max(i, j)) for j, i in need})
+        lo = np.array([a for a, _ in pairs], dtype=np.int64)
+        hi = np.array([b for _, b in pairs], dtype=np.int64)
         n = len(self.X)
-        ll = np.empty(len(pairs))
+        joint = np.empty(len(pairs))
         step = _chunk(n)
         for a in range(0, len(pairs), step):
             b = min(len(pairs), a + step)
-            rc, sp = self._size_arr[ch[a:b]], self._size_arr[pa[a:b]]
-            spans = rc * sp
+            rl, rh = self._size_arr[lo[a:b]], self._size_arr[hi[a:b]]
+            spans = rl * rh
             offs = np.cumsum(spans) - spans
-            codes = (self._colmat[pa[a:b]] * rc[:, None] + self._colmat[ch[a:b]] + offs[:, None]).ravel()
-            fam = np.bincount(codes, weights=np.broadcast_to(self.w, (b - a, n)).ravel(), minlength=int(spans.sum()))
-            ll[a:b] = np.add.reduceat(_xlogx(fam), offs)
-        nj = [np.bincount(self._cols[i], weights=self.w, minlength=self._sizes[i]) for i in nodes]
-        term = {i: float(_xlogx(c).sum()) for i, c in zip(nodes, nj)}
+            codes = self._colmat[lo[a:b]] * rh[:, None]
+            codes += self._colmat[hi[a:b]]
+            codes += offs[:, None]
+            fam = np.bincount(codes.ravel(), weights=np.broadcast_to(self.w, (b - a, n)).ravel(),
+                              minlength=int(spans.sum()))
+            joint[a:b] = np.add.reduceat(_xlogx(fam), offs)
+        t_joint = dict(zip(pairs, joint.tolist()))
+        own = {i: float(_xlogx(np.bincount(self._cols[i], weights=self.w, minlength=self._sizes[i])).sum())
+               for i in nodes}
         pen = 0.5 * self._logn
-        for t, (j, i) in enumerate(pairs):
-            self._cache[(j, (i,))] = float(ll[t]) - term[i] - pen * (self._sizes[j] - 1) * self._sizes[i]
+        for j, i in need:
+            self._cache[(j, (i,))] = t_joint[min(i, j), max(i, j)] - own[i] - pen * (self._sizes[j] - 1) * self._sizes[i]
 
     def extension_scores(self, child: int, parents: Sequence[int], candidates: Sequence[int]) -> np.ndarray:
         """Scores of child | parents ∪ {c} for every candidate c (none of them in parents), with
