@@ -194,6 +194,10 @@ def test_soak_ten_clients_random_commands(daemon):
     for t in threads:
         t.join()
     after = rss_kb(daemon.proc.pid)
+    # one line for the record (docs/security.md quotes the ten-minute run): run with -s to see it
+    print(f"\nsoak {SOAK_SECONDS:.0f} s, 10 clients: {out['answered']} queries answered, {len(out['unanswered'])}"
+          f" unanswered, {len(out['internal'])} internal errors; RSS {before} kB -> {after} kB"
+          f" ({100 * (after - before) / before:+.1f} %)", flush=True)
     assert not out["unanswered"], out["unanswered"][:5]
     assert not out["internal"], out["internal"][:5]
     assert out["answered"] > 100 and daemon.proc.poll() is None
