@@ -112,6 +112,16 @@ def spawn(mode: str, endpoint: str, zenoh_config: str | None = None) -> subproce
     return subprocess.Popen([sys.executable, __file__, "--serve", mode, "--listen", endpoint, *extra])
 
 
+def bench_floor(n: int, warmup: int, deployment: Path | None = None, runs: int = 3) -> tuple[np.ndarray, list[float]]:
+    """The floor as `runs` fresh process pairs of n/runs queries each, and each run's median.
+
+    Why several: on a 2-core VM one process pair lands at ~0.08 ms and the next at ~0.2 ms (measured:
+    bimodal per pair, stable within it, TLS or not), so one pair makes every ratio a coin toss; the
+    floor is the median over all of them."""
+    parts = [bench_raw(max(n // runs, 10), warmup, deployment) for _ in range(runs)]
+    return np.concatenate(parts), [float(np.median(p)) for p in parts]
+
+
 def bench_raw(n: int, warmup: int, deployment: Path | None = None) -> np.ndarray:
     """The floor; with `deployment`, over its TLS + usrpwd + access-control configs."""
     ep = free_endpoint()
@@ -287,14 +297,15 @@ def main(argv: list[str] | None = None) -> int:
 
     load = os.getloadavg()
     started = time.perf_counter()
-    raw = bench_raw(args.n, args.warmup)
+    raw, raw_runs = bench_floor(args.n, args.warmup)
     verdicts, acks = bench_link(args.n, args.warmup)
     daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
     raw_tls = daemon_tls = None
+    tls_runs: list[float] = []
     if not args.no_tls:
         with tempfile.TemporaryDirectory(prefix="bench-link-tls-") as tmp:
-            raw_tls = bench_raw(args.n, args.warmup, secure_deployment(Path(tmp) / "raw"))
+            raw_tls, tls_runs = bench_floor(args.n, args.warmup, secure_deployment(Path(tmp) / "raw"))
             if args.daemon:
                 daemon_tls = bench_daemon_ack(args.daemon, args.n, args.warmup, secure_deployment(Path(tmp) / "daemon"))
     floor = float(np.median(raw))
@@ -311,6 +322,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_tls:
         print(row("TLS: raw zenoh query -> reply (secure init)", raw_tls, tls_floor))
         print(row("TLS: daemon instruction -> ack (secure init)", daemon_tls, tls_floor, "--daemon CMD"))
+    print("raw medians per process pair: " + ", ".join(f"{m:.3f}" for m in raw_runs) + " ms"
+          + ("; TLS: " + ", ".join(f"{m:.3f}" for m in tls_runs) + " ms" if tls_runs else ""))
     print("ratio = median / the raw median over the same transport (TLS rows: the TLS raw median); target:"
           " daemon instruction->ack < 2 ms median and <= 3x raw; interrupt->halt < 100 ms median")
     return 0
