@@ -9,8 +9,11 @@ its own port, so the same daemons serve both rows of a run: through the router (
 robots and send instructions concurrently; a robot busy with another client's instruction refuses
 at once (counted `busy`), so the verdict latency covers every instruction and the ack latency the
 accepted ones. The pull row times `executive library pull`'s work (liveliness, the document query,
-the SQLite write) in-process, from a robot whose library holds a learned Hanoi. One table, all
-numbers from this run.
+the SQLite write) in-process, from a robot whose library holds a learned Hanoi; `pull by daemon` is the
+page's pull (one daemon fetches from another and stores); `index query` is a robot's library index
+asked through the router (memoised on the daemon) beside `index computed`, the same index built from
+the same file in-process. One table, all numbers from this run. The daemons run with fleet offers on
+(the default behind a router): each asks the others' indexes every 2 s in the background.
 """
 
 from __future__ import annotations
@@ -115,6 +118,41 @@ def time_pulls(router: Router, robot: str, name: str, times: int, workdir: Path)
     return out
 
 
+def time_index(router: Router, robot: str, library: Path, times: int) -> tuple[list[float], list[float]]:
+    """`l3d/<robot>/library/index` asked through the router (the daemon answers it off its main thread,
+    memoised by the library's signature), beside the same index computed in-process from the same file
+    (what every query would cost the robot without the memo)."""
+    from executive.link.fleet import ask_json
+    from executive.memory import Library
+    from executive.session import fleet
+    queried, computed = [], []
+    with zenoh.open(make_config("client", connect=router.endpoint, mode="client")) as session:
+        for _ in range(times):
+            t0 = time.perf_counter()
+            ask_json(session, f"l3d/{robot}/library/index", 10.0)
+            queried.append(time.perf_counter() - t0)
+    with Library(library) as lib:
+        for _ in range(max(1, times // 5)):
+            t0 = time.perf_counter()
+            fleet.index(lib, robot)
+            computed.append(time.perf_counter() - t0)
+    return queried, computed
+
+
+def time_daemon_pulls(router: Router, robot: str, source: str, name: str, times: int) -> list[float]:
+    """The page's pull: robot `robot`'s daemon fetches `name` from `source` and stores it (the first
+    stores, the others find it already there: the same fetch and checks, no write)."""
+    out = []
+    with LinkClient(robot, make_config("client", connect=router.endpoint, mode="client")) as c:
+        c.wait_for_daemon(60)
+        for _ in range(times):
+            t0 = time.perf_counter()
+            answer = c.ask("library", {"action": "pull", "from": source, "name": name}, 15.0)
+            out.append(time.perf_counter() - t0)
+            assert answer.get("ok"), answer
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robots", type=int, default=4, help="daemons (1-4)")
@@ -152,6 +190,8 @@ def main() -> int:
                             c.close()
                     rows.append((label, m, res))
             pulls = time_pulls(router, "pr2a", "fetch_put", 10, tmp)
+            queried, computed = time_index(router, "pr2a", tmp / "lib0", 20)
+            page_pulls = time_daemon_pulls(router, names[-1], "pr2a", "fetch_put", 10) if args.robots > 1 else []
         finally:
             for p, _ep in procs:
                 p.terminate()
@@ -168,6 +208,16 @@ def main() -> int:
               f"{ms(r['ack'], .5):>11} {ms(r['ack'], .95):>8} {sent / r['seconds']:>8.0f}")
     print(f"{'pull fetch_put':<14} {'1':>7} {len(pulls):>6} {'':>6} {'':>15} {'':>8} "
           f"{statistics.median(pulls) * 1e3:>11.2f} {max(pulls) * 1e3:>8.2f}   (ms: liveliness + query + SQLite write; p50, max)")
+    if page_pulls:
+        print(f"{'pull by daemon':<14} {'1':>7} {len(page_pulls):>6} {'':>6} {'':>15} {'':>8} "
+              f"{statistics.median(page_pulls) * 1e3:>11.2f} {max(page_pulls) * 1e3:>8.2f}   (ms: the page's pull, the"
+              f" daemon of {names[-1]} fetches from pr2a and stores; p50, max)")
+    print(f"{'index query':<14} {'1':>7} {len(queried):>6} {'':>6} {'':>15} {'':>8} "
+          f"{statistics.median(queried) * 1e3:>11.2f} {max(queried) * 1e3:>8.2f}   (ms: l3d/pr2a/library/index through"
+          f" the router, memoised; p50, max)")
+    print(f"{'index computed':<14} {'-':>7} {len(computed):>6} {'':>6} {'':>15} {'':>8} "
+          f"{statistics.median(computed) * 1e3:>11.2f} {max(computed) * 1e3:>8.2f}   (ms: the same index built"
+          f" in-process, its peer: what each query cost before the memo)")
     return 0
 
 
