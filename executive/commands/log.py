@@ -95,6 +95,7 @@ def _diagram(library, args) -> int:
             say(f"  structure and tables: executive show {name} --version {v['version']}"
                   + (f" --instructor {v['instructor']}" if v["instructor"] else ""))
             return 0
+    from executive.memory.errors import unknown
     known = [v["id"] for n in library.diagram_names() for v in library.diagram_versions(n)]
-    raise InputError(f"unknown diagram id {args.id!r}; diagram ids in the library: "
-                     + (", ".join(known[:8]) + (f" (and {len(known) - 8} more)" if len(known) > 8 else "") if known else "none"))
+    # the closest ids first (a wrong version or a missing @instructor), then the newest
+    raise InputError(str(unknown("diagram id", args.id, known)).replace("; valid: ", "; diagram ids in the library: ", 1))

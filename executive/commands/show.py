@@ -20,7 +20,8 @@ PART_FORMAT = "executive.policy-part"  # a subtask's diagram stored on its own (
 def register(sub) -> None:
     p = sub.add_parser("show")
     p.add_argument("task", metavar="NAME", help="a task (e.g. hanoi) or a subtask (e.g. fetch_put) from `executive library`")
-    p.add_argument("--version", type=int, metavar="N", help="a stored version (default: the newest shared one)")
+    p.add_argument("--version", type=int, metavar="N", help="a version of the shared policy, or with --instructor of that instructor's own"
+                                                        " (each diagram counts 1, 2, 3 …; default: the newest)")
     p.add_argument("--instructor", help="that instructor's own policy instead of the shared one")
     p.add_argument("--diagram", metavar="NAME", help="only this diagram of the task's policy (e.g. fetch_put)")
     p.add_argument("--format", choices=("text", "dot", "bifxml", "json", "svg", "png"), default="text",
