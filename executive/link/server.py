@@ -145,6 +145,7 @@ class LinkServer:
                 for name, answer in (queries or {}).items()]
             # one robot, one name: two daemons under one name would split the commands and interleave seq
             started = time.perf_counter()
+            self._await_connections(config)
             if any(r.ok is not None for r in self._session.liveliness().get(self.keys.alive, timeout=1.0)):
                 raise LinkError(f"another daemon already serves robot {self.keys.robot!r} on this network (its"
                                 f" liveliness token {self.keys.alive} exists); stop it, or give this one another"
@@ -155,6 +156,27 @@ class LinkServer:
         except BaseException:
             self._session.close()
             raise
+
+    def _await_connections(self, config: zenoh.Config, limit: float = 3.0) -> None:
+        """The alive check only sees daemons this session is already connected to. A daemon given
+        endpoints to connect to waits (up to `limit` s) until one of them is up, else on a loaded
+        machine the check ran before the connection and two daemons served one name (measured: the
+        second daemon of tests/security/test_ownership.py started in 2 of 3 runs at load 12)."""
+        try:
+            endpoints = json.loads(config.get_json("connect/endpoints"))
+        except Exception:
+            return
+        if isinstance(endpoints, dict):  # per-mode lists in a JSON5 file
+            endpoints = [e for eps in endpoints.values() for e in (eps or [])]
+        if not endpoints:
+            return
+        info = self._session.info
+        deadline = time.monotonic() + limit
+        while time.monotonic() < deadline:
+            if info.peers_zid() or info.routers_zid():
+                return
+            time.sleep(0.01)
+        log.debug("no connection to %s after %.0f s; checking for another daemon anyway", endpoints, limit)
 
     def _callback(self, kind: str) -> Callable[[zenoh.Query], None]:
         if self._submit is not None:
