@@ -99,24 +99,24 @@ def contact(world, allow: Allow = NOTHING) -> str | None:
     links = _robot_links(world)
     rlo, rhi = _boxes(cid, [(robot.body, k) for k in links])
     near = _overlaps(rlo, rhi, olo, ohi)
-    for j, (name, body, olink) in enumerate(parts):
-        for i in np.nonzero(near[:, j])[0]:
-            link = links[i]
-            for pt in p.getClosestPoints(robot.body, body, 0.0, linkIndexA=link, linkIndexB=olink,
-                                         physicsClientId=cid):
-                if pt[8] >= 0.0:
-                    continue
-                if name in allow.grip and link in grip_links:
-                    continue
-                return f"robot link {robot.link_name[link]} touches {_label(world, name, olink)}"
+    for j, i in np.argwhere(near.T).tolist():  # by obstacle, then by robot link (the order reported)
+        name, body, olink = parts[j]
+        link = links[i]
+        for pt in p.getClosestPoints(robot.body, body, 0.0, linkIndexA=link, linkIndexB=olink, physicsClientId=cid):
+            if pt[8] >= 0.0:
+                continue
+            if name in allow.grip and link in grip_links:
+                continue
+            return f"robot link {robot.link_name[link]} touches {_label(world, name, olink)}"
     held = sorted(world.held.items())
     if not held:
         return None
     hbodies = [world.objects[h.obj].body for _, h in held]
     hlo, hhi = _boxes(cid, [(b, -1) for b in hbodies])
-    near_obs = _overlaps(hlo, hhi, olo, ohi)
-    near_robot = _overlaps(hlo, hhi, rlo, rhi)
-    near_held = _overlaps(hlo, hhi, hlo, hhi)
+    # held objects against obstacles, robot links and each other in one broadcast
+    near = _overlaps(hlo, hhi, np.concatenate([olo, rlo, hlo]), np.concatenate([ohi, rhi, hhi]))
+    a, b = len(olo), len(olo) + len(rlo)
+    near_obs, near_robot, near_held = near[:, :a], near[:, a:b], near[:, b:]
     for i, (arm, h) in enumerate(held):
         hb = hbodies[i]
         for j in np.nonzero(near_obs[i])[0]:

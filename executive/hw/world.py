@@ -286,11 +286,19 @@ class World:
         mine = max(ob.footprint)
         # room for the open fingers beside an object on an open surface (a bin's slots are snug)
         gap = 0.01 if fb.spec.kind == "bin" else 0.035
-        if not free_only:
+        if not free_only or not spots:
             return spots
-        return [spot for spot in spots
-                if all(abs(xy[0] - spot[0]) >= (mine + m) / 2 + gap or abs(xy[1] - spot[1]) >= (mine + m) / 2 + gap
-                       for xy, m in placed) and not any(_overlaps(spot, ob.footprint, c, 0.05) for c in children)]
+        # every spot against every placed object at once (the same float operations as one by one)
+        pts = np.array(spots)
+        ok = np.ones(len(spots), bool)
+        if placed:
+            at = np.array([xy for xy, _ in placed])
+            need = (mine + np.array([m for _, m in placed])) / 2 + gap
+            ok &= np.all((np.abs(at[None, :, 0] - pts[:, None, 0]) >= need) |
+                         (np.abs(at[None, :, 1] - pts[:, None, 1]) >= need), axis=1)
+        for c in children:
+            ok &= ~_overlaps_many(pts, ob.footprint, c, 0.05)
+        return [spot for spot, free in zip(spots, ok.tolist()) if free]
 
     def _clear(self, spot: tuple[float, float], ob: ObjectBody, other: str) -> bool:
         opos = self.object_pose(other)[0]
@@ -578,9 +586,10 @@ class World:
         self.close()
 
 
-def _overlaps(spot: tuple[float, float], footprint: tuple[float, float], fb: FixtureBody, gap: float) -> bool:
-    """Whether an object at `spot` would stand on, or within `gap` of, fixture `fb` (a board on a table)."""
+def _overlaps_many(spots: np.ndarray, footprint: tuple[float, float], fb: FixtureBody, gap: float) -> np.ndarray:
+    """Whether an object at each of `spots` (n × 2) would stand on, or within `gap` of, fixture `fb`
+    (a board on a table)."""
     cx, cy = fb.spec.position
-    return abs(spot[0] - cx) < fb.half_x + footprint[0] / 2 + gap and \
-        abs(spot[1] - cy) < fb.half_y + footprint[1] / 2 + gap
+    return (np.abs(spots[:, 0] - cx) < fb.half_x + footprint[0] / 2 + gap) & \
+        (np.abs(spots[:, 1] - cy) < fb.half_y + footprint[1] / 2 + gap)
 
