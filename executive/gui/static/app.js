@@ -330,7 +330,10 @@ function showSuggestions(list) {
   }
   $("suggest-box").hidden = !list.length;
 }
-function hideSuggestions() { $("suggest-box").hidden = true; $("suggestions").textContent = ""; }
+function hideSuggestions() {  // on every ack: touch the DOM only when there is something to hide
+  if ($("suggest-box").hidden && !$("suggestions").firstChild) return;
+  $("suggest-box").hidden = true; $("suggestions").textContent = "";
+}
 
 // ---------------------------------------------------------------- state: the robot panel
 function onState(msg) {
