@@ -125,15 +125,19 @@ function builtText() {
   return a ? a.text : "";
 }
 
+/** Set an element's text only when it differs: Send redraws the (usually already empty) builder in the
+ * click's own frame, and an unchanged text written again still costs that frame a layout. */
+function setText(el, text) { if (el.textContent !== text) el.textContent = text; }
+
 function renderBuilder() {
   const b = page.builder, a = b.answer;
   for (const el of $("verbs").children) el.classList.toggle("chosen", el.dataset.verb === b.verb);
   const choices = $("choices");
-  choices.textContent = "";
+  if (choices.firstChild) choices.textContent = "";
   const note = $("choice-note");
   if (!b.verb) {
-    $("built").textContent = "";
-    note.textContent = "Choose a verb to build an instruction, or type one below.";
+    setText($("built"), "");
+    setText(note, "Choose a verb to build an instruction, or type one below.");
     return;
   }
   if (!a) { $("built").textContent = b.verb; return; }
