@@ -43,7 +43,7 @@ from executive.session.daemon_inbox import VERDICT_TIMEOUT, Inbox, Slot
 from executive.session.daemon_mode import Activity, Idle, Mode, Running, Teaching, mode_of
 from executive.session.daemon_queries import PAGE_QUERIES, QUERIES
 from executive.session.execution import ExecutionSession
-from executive.session.offers import LiveMatcher
+from executive.session.offers import LiveMatcher, suggestions_text
 from executive.session.online import OnlineLearner
 from executive.session.teaching import TeachingSession
 
@@ -295,8 +295,7 @@ class Daemon:
                 offers = session.suggestions()
                 if offers:
                     ranking = session.matcher.ranking() if isinstance(session.matcher, LiveMatcher) else []
-                    self.feedback("suggestions", None, "known subtasks match: " +
-                                  ", ".join(o["call"] for o in offers), {"suggestions": offers, "tasks": ranking})
+                    self.feedback("suggestions", None, suggestions_text(offers), {"suggestions": offers, "tasks": ranking})
             self.publish_state()
         elif now - self.last_progress >= PROGRESS_PERIOD:
             self.feedback("progress", self.current_ref, session.progress() or "running",

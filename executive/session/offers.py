@@ -147,6 +147,14 @@ class LiveMatcher:
         return out
 
 
+def suggestions_text(offers: list[dict]) -> str:
+    """The `suggestions` feedback's text: `known subtasks match: fetch(plate 1) (from pr2a), ...` — an
+    offer from another robot's library says whose it is (terminals and logs show only the text)."""
+    return "known subtasks match: " + ", ".join(
+        o["call"] + (f" (from {o['origin'].get('robot')})" if o.get("remote") and o.get("origin") else "")
+        for o in offers)
+
+
 class FleetRunner(HierarchicalPolicy):
     """The policy a demonstration runs selected subtasks with: this library's, and the remote ones
     offered from other robots, each pulled into this library the moment the instructor accepts it

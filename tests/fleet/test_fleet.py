@@ -153,6 +153,7 @@ def test_c_never_taught_is_offered_a_fetch_from_the_fleet_accepts_it_and_complet
                                     and any(s["name"] == "fetch" for s in m["data"]["suggestions"]), 60)
         offer = next(s for s in seen[-1]["data"]["suggestions"] if s["name"] == "fetch")
         assert offer["call"] == "fetch(plate 1)" and offer["remote"] is True, offer
+        assert "fetch(plate 1) (from pr2a)" in seen[-1]["text"], seen[-1]["text"]  # what a terminal shows
         assert offer["origin"]["robot"] == "pr2a" and offer["origin"]["learned_in"] == "risotto", offer
         assert "risotto@pr2a" in offer["tasks"]  # A's task uses it (Algorithm 4.2 ranks A's risotto too)
         if not any(m["ref"] == verdict["id"] and m["kind"] == "success" for m in seen):
