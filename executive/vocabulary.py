@@ -80,6 +80,10 @@ class Reason(StrEnum):
     PRECONDITION = "precondition"  # the chosen instruction's precondition failed
     MAX_STEPS = "max_steps"  # the run hit its step bound
     LOOP = "loop"  # a state revisited with the same choice within a run, or subtask calls in a cycle
+    POSTCONDITION = "postcondition"  # a step ran, but its postcondition failed
+    FAILED = "failed"  # a step failed with nothing more specific to say (e.g. it was halted)
+    HALTED = "halted"  # a step's reason: stopped in motion by a pause, a stop or a correction
+    LIBRARY = "library"  # feedback: the library cannot be written, so the robot is held
 
 
 class ChosenBy(StrEnum):

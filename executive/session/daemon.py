@@ -46,6 +46,7 @@ from executive.session.execution import ExecutionSession
 from executive.session.offers import LiveMatcher, suggestions_text
 from executive.session.online import OnlineLearner
 from executive.session.teaching import TeachingSession
+from executive.vocabulary import Outcome, Reason, Status
 
 __all__ = ["Daemon", "Mode", "DEMONSTRATION_QUOTA", "VERDICT_TIMEOUT", "LIBRARY_RETRY", "COMMAND_STALL",
            "CAMERA_PERIOD", "CAMERA_MIN_GAP", "CAMERA_IDLE_PERIOD", "PROGRESS_PERIOD", "STATE_PERIOD"]
@@ -204,7 +205,7 @@ class Daemon:
 
     def report(self, ref: str | None, result) -> None:
         """The cue of an instruction that ended: `success` (also for an undone one) or `error`."""
-        kind = "success" if result.status in ("success", "undone") else "error"
+        kind = "success" if result.status in (Status.SUCCESS, Status.UNDONE) else "error"
         data = {"instruction": result.text, "result": result.status, "reason": result.reason}
         if result.step is not None:
             data["step"] = result.step.index
@@ -281,17 +282,17 @@ class Daemon:
     def _tick_session(self, session: TeachingSession) -> None:
         now = time.perf_counter()
         result = session.poll()
-        if result is not None and result.status == "running":  # a selected subtask's next step
+        if result is not None and result.status == Outcome.RUNNING:  # a selected subtask's next step
             self.feedback("progress", self.current_ref, f"{result.text}: {session.running}",
                           {"instruction": session.running})
         elif result is not None:
             self.report(self.current_ref, result)
             if result.reason and result.reason.startswith("loop:"):  # a selected subtask would repeat forever
                 self.feedback("help", self.current_ref, result.reason,
-                              {"reason": "loop", "options": [], "choices": [], "state": perceive(self.world).to_dict(),
+                              {"reason": Reason.LOOP, "options": [], "choices": [], "state": perceive(self.world).to_dict(),
                                "diagram": result.text, "depth": 2})
             self.current_ref = None
-            if session is self.teach and result.status == "success" and result.step is not None:
+            if session is self.teach and result.status == Status.SUCCESS and result.step is not None:
                 offers = session.suggestions()
                 if offers:
                     ranking = session.matcher.ranking() if isinstance(session.matcher, LiveMatcher) else []

@@ -21,6 +21,7 @@ from executive.session.daemon_mode import Idle, Running, Teaching
 from executive.session.execution import ExecutionSession
 from executive.session.learning import NothingToLearn, load_policy, saver
 from executive.session.teaching import TeachingSession
+from executive.vocabulary import Outcome, Status
 
 if TYPE_CHECKING:
     from executive.session.daemon import Daemon
@@ -50,13 +51,13 @@ def on_instruction(d: Daemon, req: InstructionRequest) -> Verdict:
         return refused
     session = session_for(d, req.instructor)
     result = session.begin(req.text)
-    if result.status == "refused":
+    if result.status == Status.REFUSED:
         d.feedback("error", None, f"refused: {req.text}: {result.reason}",
                    {"instruction": req.text, "reason": result.reason, "bad": True})
         return Verdict.reject(result.reason or "refused")
     ref = d.new_id("cmd")
     d.feedback("ack", ref, f"ack: {result.text}", {"instruction": result.text})
-    if result.status == "running":
+    if result.status == Outcome.RUNNING:
         d.current_ref = ref
         d.last_progress = time.perf_counter()
         d.feedback("progress", ref, session.progress() or f"running: {result.text}", {"instruction": result.text})
@@ -148,7 +149,7 @@ def on_interrupt(d: Daemon, req: InterruptRequest) -> Verdict:
             d.run_ended(run)
         elif session is not None and session.busy:
             stopped = session.cancel()
-            d.feedback("error", d.current_ref, f"{stopped}: stopped", {"instruction": stopped, "result": "stopped"})
+            d.feedback("error", d.current_ref, f"{stopped}: stopped", {"instruction": stopped, "result": Outcome.STOPPED})
             d.current_ref = None
         else:
             return Verdict.reject("nothing is running: stop ends an autonomous run or the running instruction")

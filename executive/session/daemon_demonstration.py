@@ -17,6 +17,7 @@ from executive.scenario import ScenarioError
 from executive.session.daemon_mode import Idle, Teaching
 from executive.session.offers import offers_for
 from executive.session.teaching import TeachingSession
+from executive.vocabulary import Outcome, Status
 
 if TYPE_CHECKING:
     from executive.session.daemon import Daemon
@@ -85,7 +86,7 @@ def start(d: Daemon, req: DemonstrationRequest) -> Verdict:
 
 def undo(d: Daemon, teach: TeachingSession, req: DemonstrationRequest) -> Verdict:
     result = teach.undo()
-    if result.status == "refused":
+    if result.status == Status.REFUSED:
         d.feedback("error", None, f"undo refused: {result.reason}", {"reason": result.reason})
         return Verdict.reject(result.reason or "nothing to undo")
     ref = d.new_id("cmd")
@@ -113,12 +114,12 @@ def select(d: Daemon, teach: TeachingSession, req: DemonstrationRequest) -> Verd
         return Verdict.reject(f"the robot is busy with '{teach.running}'; select after it has finished")
     call = req.name if req.args is None else f"{req.name}({', '.join(req.args)})"
     result = teach.select(call)  # type: ignore[arg-type]
-    if result.status in ("refused", "failed"):
+    if result.status in (Status.REFUSED, Status.FAILED):
         d.feedback("error", None, f"select refused: {result.reason}", {"call": call, "reason": result.reason})
         return Verdict.reject(result.reason or "refused")
     ref = d.new_id("cmd")
     d.feedback("ack", ref, f"ack: {call}", {"instruction": call, "subtask": True})
-    if result.status == "running":
+    if result.status == Outcome.RUNNING:
         d.current_ref = ref
         d.feedback("progress", ref, f"{call}: {teach.running}", {"instruction": teach.running})
     else:

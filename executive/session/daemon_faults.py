@@ -18,6 +18,7 @@ from executive.link import Verdict
 from executive.memory import LibraryUnavailable
 from executive.session.daemon_commands import on_interrupt
 from executive.session.daemon_inbox import Slot
+from executive.vocabulary import Reason
 
 if TYPE_CHECKING:
     from executive.session.daemon import Daemon
@@ -52,7 +53,7 @@ class LibraryFaults:
             # ref null: the command in flight has not failed (its own success or error follows); data.during names it
             d.feedback("error", None,
                        f"the library cannot be written: {reason}; the robot is paused and the write is retried",
-                       {"reason": "library", "detail": reason, "paused": True, "during": d.current_ref or d.run_ref})
+                       {"reason": Reason.LIBRARY, "detail": reason, "paused": True, "during": d.current_ref or d.run_ref})
             d.publish_state()
         if d.stopping(signals=True):
             raise LibraryUnavailable(f"{reason}; given up because the daemon is shutting down")
@@ -89,7 +90,7 @@ class LibraryFaults:
         self.stalled = None
         d = self.d
         d.feedback("success", None, "the library can be written again; resuming",
-                   {"reason": "library", "resumed": True, "during": d.current_ref or d.run_ref})
+                   {"reason": Reason.LIBRARY, "resumed": True, "during": d.current_ref or d.run_ref})
         d.state_due = True
 
     @property

@@ -18,7 +18,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from py_trees.common import Status
+from py_trees.common import Status as TreeStatus
 
 from executive.bt.decide import Decide
 from executive.bt.tree import Runner, new_namespace
@@ -30,7 +30,7 @@ from executive.memory import Library
 from executive.session.learning import frames_to_json
 from executive.session.poses import record_pose
 from executive.skills.run import SkillRun
-from executive.vocabulary import Reason, Step, SubtaskCall
+from executive.vocabulary import DONE, ChosenBy, Outcome, Reason, Status, Step, SubtaskCall
 
 LOOP = Reason.LOOP  # help reason: a state revisited with the same choice within one run
 
@@ -59,7 +59,7 @@ class LoopGuard:
 
     def decide(self, state, stack: list[Frame]) -> Choice:
         choice = self.policy.decide(state, stack)
-        if choice.kind != "choice" or choice.action not in ("instruction", "call"):
+        if not choice.chosen or choice.action not in ("instruction", "call"):
             return choice
         key = (state_key(state), tuple(stack), choice.text)
         if key in self.seen:
@@ -80,8 +80,8 @@ class _Taken:
 
 @dataclass
 class RunResult:
-    outcome: str = "running"  # success | needs_help | failed | stopped | running
-    reason: str | None = None
+    outcome: Outcome = Outcome.RUNNING
+    reason: Reason | None = None
     options: list[str] = field(default_factory=list)
 
 
@@ -126,7 +126,7 @@ class ExecutionSession:
 
     @property
     def finished(self) -> bool:
-        return self.result.outcome != "running"
+        return self.result.outcome != Outcome.RUNNING
 
     @property
     def waiting(self) -> bool:
@@ -143,7 +143,7 @@ class ExecutionSession:
         data = {"reason": choice.kind, "options": list(choice.options), "diagram": choice.diagram,
                 "state": self._help_state, "choices": choices, "depth": len(stack)}
         self._event("help", data)
-        if choice.kind == "ambiguous":
+        if choice.kind == Reason.AMBIGUOUS:
             text = "ambiguous: the best options tie: " + ", ".join(choice.options)
         elif choice.kind == LOOP:
             text = (f"loop: back in a state already visited, about to repeat '{choice.options[0]}'; what now?"
@@ -152,13 +152,13 @@ class ExecutionSession:
             text = "unknown state: no demonstration covers this state"
         self.notify("help", text, data)
         if not self.wait_for_help:
-            self._finish("needs_help", choice.kind, list(choice.options))
+            self._finish(Outcome.NEEDS_HELP, Reason(choice.kind), list(choice.options))
 
-    def tick(self) -> str:
+    def tick(self) -> Outcome:
         """One tree tick; returns the run's outcome so far (`running` until it ends)."""
         if self.finished or self.runner.paused:
             return self.result.outcome
-        if self.runner.step_node.status != Status.RUNNING:
+        if self.runner.step_node.status != TreeStatus.RUNNING:
             state = perceive(self.world)
             self.runner.bb.state = state
             self._pending = _Taken(self.world.snapshot(), list(self.decide.stack), None, state.to_dict())  # type: ignore[arg-type]
@@ -169,7 +169,7 @@ class ExecutionSession:
 
     def run(self, max_ticks: int = 1_000_000) -> RunResult:
         for _ in range(max_ticks):
-            if self.tick() != "running":
+            if self.tick() != Outcome.RUNNING:
                 break
         return self.result
 
@@ -178,9 +178,9 @@ class ExecutionSession:
         outcome = self.runner.outcome()
         instruction = bb.instruction
         after = perceive(self.world).to_dict()
-        status = outcome.status if outcome else "failed"
+        status = Status(outcome.status) if outcome else Status.FAILED
         step = Step(index=len(self.steps), instruction=instruction.text, chosen_by=bb.chosen_by,
-                    instructor=self.instructor if bb.chosen_by == "instructor" else None,
+                    instructor=self.instructor if bb.chosen_by == ChosenBy.INSTRUCTOR else None,
                     result=status, reason=outcome.reason if outcome else None,
                     state_before=self._pending.state if self._pending else after, state_after=after,
                     retries=outcome.retries if outcome else 0, started_at=time.time(), parent=bb.parent)
@@ -190,20 +190,21 @@ class ExecutionSession:
             record_pose(self.library, self.record_id, self.world, step.index, step.instruction)
         assert self._pending is not None
         self.taken.append(_Taken(self._pending.snapshot, self._pending.stack, step, self._pending.state))
-        kind = "success" if status == "success" else "error"
+        kind = "success" if status == Status.SUCCESS else "error"
         self.notify(kind, f"{instruction.text}: {status}" + (f" ({step.reason})" if step.reason else ""),
                     {"step": step.index, "instruction": instruction.text, "chosen_by": step.chosen_by,
                      "result": status, "reason": step.reason})
-        if status == "refused":
-            self._finish("failed", "precondition")
-        elif status == "failed":
-            self._finish("failed", "postcondition" if step.reason and step.reason != "halted" else "failed")
+        if status == Status.REFUSED:
+            self._finish(Outcome.FAILED, Reason.PRECONDITION)
+        elif status == Status.FAILED:
+            self._finish(Outcome.FAILED, Reason.POSTCONDITION if step.reason and step.reason != Reason.HALTED
+                         else Reason.FAILED)
         elif bb.finished:
-            self._finish("success", None)
+            self._finish(Outcome.SUCCESS, None)
         elif len(self.steps) >= self.max_steps:
-            self._finish("failed", "max_steps")
+            self._finish(Outcome.FAILED, Reason.MAX_STEPS)
 
-    def _finish(self, outcome: str, reason: str | None, options: list[str] | None = None) -> None:
+    def _finish(self, outcome: Outcome, reason: Reason | None, options: list[str] | None = None) -> None:
         self.result = RunResult(outcome, reason, options or [])
         if self.library is not None and self.record_id is not None:
             self.library.finish(self.record_id, self.to_json())
@@ -211,7 +212,7 @@ class ExecutionSession:
     # -- operator commands ------------------------------------------------------------------------
     def correct(self, text: str, instructor: str | None = None) -> str | None:
         """Answer the help request, or replace the step just taken. Returns an error text or None."""
-        if self.finished and self.result.outcome != "needs_help":
+        if self.finished and self.result.outcome != Outcome.NEEDS_HELP:
             return f"no autonomous run in progress (the last one ended {self.result.outcome})"
         try:
             text = parse_option(text, self.world.scenario.lexicon()).text
@@ -235,7 +236,7 @@ class ExecutionSession:
             self.decide.give_answer(text)
         else:
             last = self.runner.outcome()
-            halted = self.runner.paused and last is not None and last.reason == "halted"
+            halted = self.runner.paused and last is not None and last.reason == Reason.HALTED
             if self.runner.busy() or halted:
                 # the step in motion (or halted by a pause) is the one being replaced
                 base = self._pending
@@ -257,8 +258,8 @@ class ExecutionSession:
             self._event("correction", {"text": text, "instructor": instructor, "replaces": wrong, "state": base.state,
                                        "stack": frames_to_json(base.stack)})
             self.decide.give_answer(text)
-            self.runner.root.stop(Status.INVALID)
-        if self.result.outcome == "needs_help":
+            self.runner.root.stop(TreeStatus.INVALID)
+        if self.result.outcome == Outcome.NEEDS_HELP:
             self.result = RunResult()
         self.guard.forget()  # the policy changed: what it chose before says nothing about a loop now
         for name in changed:
@@ -276,7 +277,7 @@ class ExecutionSession:
         stack = [*stack, self.policy.frame_for_call(option.text, stack)]
         for _ in range(16):
             choice = self.policy.decide(state, stack)
-            if choice.kind != "choice" or choice.action in ("return", "finish"):
+            if not choice.chosen or choice.action in ("return", "finish"):
                 return None
             if choice.action == "call":
                 stack.append(self.policy.frame_for_call(choice.text, stack))
@@ -290,7 +291,7 @@ class ExecutionSession:
             instruction = self._first_instruction(text, state, stack)
         except (KeyError, ValueError, LanguageError) as exc:
             return str(exc).strip("'\"")
-        if instruction is None or instruction.verb == "done":
+        if instruction is None or instruction.verb == DONE:
             return None
         reason = self.runner.unsupported(instruction)
         if reason:
@@ -314,7 +315,7 @@ class ExecutionSession:
         """Withdraw the step being replaced: halt it if it is in motion, else drop it from the record."""
         if base is self._pending:
             last = self.runner.outcome()
-            if not (self.runner.paused and last is not None and last.reason == "halted"):
+            if not (self.runner.paused and last is not None and last.reason == Reason.HALTED):
                 self.runner.halt()
             self.runner.bb.outcome = None
             return
@@ -325,14 +326,14 @@ class ExecutionSession:
 
     def pause(self) -> None:
         self.runner.pause()
-        if self.runner.busy() or self.runner.step_node.status == Status.RUNNING:
+        if self.runner.busy() or self.runner.step_node.status == TreeStatus.RUNNING:
             self.runner.tick()  # the guard fails: the running leaf is halted now
         self._event("interrupt", {"action": "pause"})
 
     def resume(self) -> None:
         """Re-run the halted step from the consistent state before it."""
         halted = self.runner.outcome()
-        if halted is not None and halted.reason == "halted" and self._pending is not None:
+        if halted is not None and halted.reason == Reason.HALTED and self._pending is not None:
             self.world.restore(self._pending.snapshot)
             self.decide.give_answer(halted.instruction.text, self.decide.bb.chosen_by)
         self.runner.resume()
@@ -342,7 +343,7 @@ class ExecutionSession:
         if self.runner.busy():
             self.runner.halt()
         self._event("interrupt", {"action": "stop"})
-        self._finish("stopped", None)
+        self._finish(Outcome.STOPPED, None)
 
     # -- output -------------------------------------------------------------------------------------
     def to_json(self) -> dict:
