@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import json
 import re
+import sys
+from collections.abc import Mapping
+from pathlib import Path
 
 from executive.commands.common import open_library
 from executive.errors import InputError
@@ -80,8 +83,7 @@ def run(args) -> int:
                              + ", ".join(diagrams))
         diagrams = {args.diagram: diagrams[args.diagram]}
     if args.format in ("svg", "png") or getattr(args, "tree", False):
-        from executive.session.figures import show_picture  # docs/replay.md
-        return show_picture(args, diagrams, signatures)
+        return _picture(args, diagrams, signatures)
     if args.format == "dot":
         for name, diagram in diagrams.items():
             print(re.sub(r"^digraph \w+", f"digraph {json.dumps(name)}", diagram.to_dot(), count=1))
@@ -112,3 +114,51 @@ def _one_bif(diagrams) -> str:
 
 def _xml(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _picture(args, diagrams: Mapping[str, object], signatures: Mapping[str, str]) -> int:
+    """`executive show NAME --format svg|png [--out FILE]` and `--tree` (docs/replay.md). The drawing is
+    session/figures.py's; imported here, not at the top, so that `--help` never loads matplotlib."""
+    from executive.session.figures import FORMATS, diagrams_figure, run_tree, save, tree_dot, tree_figure
+
+    if args.format == "png" and not args.out:
+        raise InputError("--format png needs --out FILE (a PNG is not printed to the terminal)")
+    if args.format not in (*FORMATS, "dot"):
+        raise InputError(f"--tree prints as dot, svg or png, not {args.format}")
+    if args.tree:
+        from executive.memory import Library, default_directory
+        from executive.scenario import ScenarioError
+        from executive.session.learning import NothingToLearn
+        try:
+            library = Library(args.library or default_directory())
+        except ValueError as exc:
+            raise InputError(str(exc)) from exc
+        try:
+            root, world = run_tree(library, args.task, args.instructor)
+        except (NothingToLearn, ScenarioError) as exc:
+            raise InputError(f"no behaviour tree for {args.task!r}: {exc}") from exc
+        finally:
+            library.close()
+        try:
+            if args.format == "dot":
+                text = tree_dot(root)
+                if args.out:
+                    Path(args.out).write_text(text)
+                else:
+                    print(text)
+                return 0
+            fig = tree_figure(root, f"behaviour tree of an autonomous run of {args.task}")
+        finally:
+            world.close()
+    else:
+        fig = diagrams_figure(diagrams, {n: signatures.get(n, f"{n} (task)") for n in diagrams})
+    try:
+        data = save(fig, args.out, args.format)
+    except OSError as exc:
+        raise InputError(f"cannot write {args.out}: {exc.strerror}") from exc
+    if args.out:
+        print(f"wrote {args.out} ({len(diagrams) if not args.tree else 1} "
+              f"{'picture' if args.tree else 'diagram panel(s)'}, {args.format})")
+    else:
+        sys.stdout.write(data.decode())
+    return 0
