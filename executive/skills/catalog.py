@@ -10,7 +10,7 @@ from executive.hw import domain as domains
 from executive.scenario import Scenario, ScenarioError
 from executive.skills import run
 from executive.skills.registry import SKILLS, Skill, spec_for
-from executive.skills.spec import SkillSpec
+from executive.skills.spec import Condition, Effect, SkillSpec
 from executive.vocabulary import VERBS
 
 __all__ = ["SKILLS", "Skill", "SkillSpec", "spec_for", "load_for", "load_all", "markdown"]
@@ -49,20 +49,16 @@ def markdown() -> str:
            "an effect on a feature the world does not perceive predicts nothing.", ""]
     for skill in load_all().values():
         spec = skill.spec
-        roles = ", ".join(spec.roles) or "—"
-        if spec.optional_roles:
-            roles += f" (optional: {', '.join(spec.optional_roles)})"
         out += [f"## `{spec.verb}`", "", spec.summary + ".", "",
-                f"Module: `{skill.module}`. Roles: {roles}. Retries: {spec.retries}.", "",
+                f"Module: `{skill.module}`. Roles: {spec.roles_text('—')}. Retries: {spec.retries}.", "",
                 "| kind | predicate | reads | meaning |", "|---|---|---|---|"]
-        for kind, conds in (("pre", spec.preconditions), ("post", spec.postconditions)):
-            for c in conds:
-                when = f" *(when {c.when})*" if c.when else ""
-                out.append(f"| {kind} | `{c.predicate}` | {', '.join(c.roles) or '—'} | {c.text}{when} |")
-        for e in spec.effects:
-            out.append(f"| effect | | | `{e.feature}` := `{e.value}` |")
-        if spec.computed_effects:
-            out.append(f"| effect | | | {spec.computed_effects} |")
+        for kind, row in spec.rows():
+            if isinstance(row, Condition):
+                when = f" *(when {row.when})*" if row.when else ""
+                out.append(f"| {kind} | `{row.predicate}` | {', '.join(row.roles) or '—'} | {row.text}{when} |")
+            else:
+                out.append(f"| effect | | | `{row.feature}` := `{row.value}` |" if isinstance(row, Effect)
+                           else f"| effect | | | {row} |")
         out.append("")
     return "\n".join(out)
 

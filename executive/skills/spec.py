@@ -11,6 +11,7 @@ predicate, guard and role it names exists.
 from __future__ import annotations
 
 import string
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from executive.vocabulary import Value
@@ -82,16 +83,29 @@ class SkillSpec:
     #: `predict` function computes them
     computed_effects: str = ""
 
+    def roles_text(self, none: str) -> str:
+        """The roles, the optional ones marked; `none` when there are none."""
+        text = ", ".join(self.roles) or none
+        return text + (f" (optional: {', '.join(self.optional_roles)})" if self.optional_roles else "")
+
+    def rows(self) -> Iterator[tuple[str, Condition | Effect | str]]:
+        """What every rendering of a spec lists, in its order: ("pre" | "post", Condition) for the
+        conditions, ("effect", Effect) for the templates, ("effect", text) for the computed effects."""
+        for kind, conds in (("pre", self.preconditions), ("post", self.postconditions)):
+            for c in conds:
+                yield kind, c
+        for e in self.effects:
+            yield "effect", e
+        if self.computed_effects:
+            yield "effect", self.computed_effects
+
     def table(self) -> str:
         """The spec as a small text table (for `executive skills` and docs)."""
-        lines = [f"{self.verb}: {self.summary}", f"  roles: {', '.join(self.roles) or '-'}"
-                 + (f" (optional: {', '.join(self.optional_roles)})" if self.optional_roles else "")]
-        for title, conds in (("pre", self.preconditions), ("post", self.postconditions)):
-            for c in conds:
-                when = f"   [when {c.when}]" if c.when else ""
-                lines.append(f"  {title:<5} {c.predicate}({', '.join(c.roles)}): {c.text}{when}")
-        for e in self.effects:
-            lines.append(f"  effect {e.feature} := {e.value}")
-        if self.computed_effects:
-            lines.append(f"  effect {self.computed_effects}")
+        lines = [f"{self.verb}: {self.summary}", f"  roles: {self.roles_text('-')}"]
+        for kind, row in self.rows():
+            if isinstance(row, Condition):
+                when = f"   [when {row.when}]" if row.when else ""
+                lines.append(f"  {kind:<5} {row.predicate}({', '.join(row.roles)}): {row.text}{when}")
+            else:
+                lines.append(f"  effect {row.feature} := {row.value}" if isinstance(row, Effect) else f"  effect {row}")
         return "\n".join(lines)
