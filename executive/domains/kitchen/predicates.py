@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from executive.domains.kitchen.state import NAME, KitchenState, active, pour_quantities, state
 from executive.hw.world import World
@@ -131,72 +132,55 @@ def amount_moved(b: Bound) -> Verdict:
 
 
 # -- stoves and doors ------------------------------------------------------------------------------------
-@predicate
-def switchable(b: Bound) -> Verdict:
-    world = b.world
-    names = list(state(world).switches) if active(world) else []
+def _one_of(b: Bound, names: list[str], refusal: str, listing: str) -> Verdict:
+    """OK when the object is one of `names` (the kitchen's switches or its doors); else `refusal` and
+    the names there are, so a refused person learns what would do."""
     if b.object in names:
         return OK
-    return False, f"{b.object} cannot be turned on or off; things to switch: {', '.join(names) or 'none here'}"
-
-
-def _switch_is(b: Bound, on: bool) -> bool:
-    return state(b.world).switches.get(b.obj) is on
+    return False, f"{b.object} {refusal}; {listing}: {', '.join(names) or 'none here'}"
 
 
 @predicate
-def is_off(b: Bound) -> Verdict:
-    return OK if _switch_is(b, False) else (False, f"the {b.object} is already on")
-
-
-@predicate
-def is_on(b: Bound) -> Verdict:
-    return OK if _switch_is(b, True) else (False, f"the {b.object} is already off")
-
-
-@predicate
-def switched_on(b: Bound) -> Verdict:
-    return OK if _switch_is(b, True) else (False, f"the {b.object} did not turn on")
-
-
-@predicate
-def switched_off(b: Bound) -> Verdict:
-    return OK if _switch_is(b, False) else (False, f"the {b.object} did not turn off")
+def switchable(b: Bound) -> Verdict:
+    names = list(state(b.world).switches) if active(b.world) else []
+    return _one_of(b, names, "cannot be turned on or off", "things to switch")
 
 
 @predicate
 def openable(b: Bound) -> Verdict:
-    world = b.world
-    names = list(state(world).doors) if active(world) else []
-    if b.object in names:
-        return OK
-    return False, f"{b.object} has no door to open or close; doors: {', '.join(names) or 'none here'}"
+    names = list(state(b.world).doors) if active(b.world) else []
+    return _one_of(b, names, "has no door to open or close", "doors")
 
 
-def _door_is(b: Bound, is_open: bool) -> bool:
+def _switch_on(b: Bound) -> bool | None:
+    return state(b.world).switches.get(b.obj)
+
+
+def _door_open(b: Bound) -> bool | None:
     """Read from the door's hinge angle in the simulator (perception), not from a remembered flag."""
     fridge = b.world.doors.get(b.obj)
-    return fridge is not None and fridge.is_open() is is_open
+    return None if fridge is None else fridge.is_open()
 
 
-@predicate
-def is_closed(b: Bound) -> Verdict:
-    return OK if _door_is(b, False) else (False, f"the {b.object} is already open")
+def _flag(name: str, reading: Callable[[Bound], bool | None], value: bool, refusal: str) -> None:
+    """Register predicate `name`: the object's switch or door (`reading`) is `value`; else `refusal`."""
+    def check(b: Bound) -> Verdict:
+        return OK if reading(b) is value else (False, refusal.format(object=b.object))
+    check.__name__ = check.__qualname__ = name
+    predicate(check)
 
 
-@predicate
-def is_open(b: Bound) -> Verdict:
-    return OK if _door_is(b, True) else (False, f"the {b.object} is already closed")
-
-
-@predicate
-def door_opened(b: Bound) -> Verdict:
-    return OK if _door_is(b, True) else (False, f"the {b.object} did not open")
-
-
-@predicate
-def door_closed(b: Bound) -> Verdict:
-    return OK if _door_is(b, False) else (False, f"the {b.object} did not close")
+#: the switch and door states behaviours require before (preconditions) and check after (postconditions)
+for _name, _reading, _value, _refusal in (
+        ("is_off", _switch_on, False, "the {object} is already on"),
+        ("is_on", _switch_on, True, "the {object} is already off"),
+        ("switched_on", _switch_on, True, "the {object} did not turn on"),
+        ("switched_off", _switch_on, False, "the {object} did not turn off"),
+        ("is_closed", _door_open, False, "the {object} is already open"),
+        ("is_open", _door_open, True, "the {object} is already closed"),
+        ("door_opened", _door_open, True, "the {object} did not open"),
+        ("door_closed", _door_open, False, "the {object} did not close")):
+    _flag(_name, _reading, _value, _refusal)
 
 
 @predicate
