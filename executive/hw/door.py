@@ -252,13 +252,9 @@ def _pre_point(fridge: Refrigerator, angle: float) -> np.ndarray:
 
 def _station(world: World, name: str) -> tuple[float, float, float]:
     """The fixture's station, or as little behind it as the floor's clearance needs (as `move to`)."""
-    from executive.hw.navigation import pose_clear
-    x, y, yaw = world.station(name)
-    for back in (0.0, 0.04, 0.08, 0.12, 0.16):
-        px, py = x - back * math.cos(yaw), y - back * math.sin(yaw)
-        if pose_clear(world, px, py, yaw):
-            return (px, py, yaw)
-    return (x, y, yaw)
+    from executive.hw.navigation import clear_behind
+    station = world.station(name)
+    return clear_behind(world, *station) or station
 
 
 def _reverse(poses, start):

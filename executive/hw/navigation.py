@@ -67,6 +67,16 @@ def pose_clear(world, x: float, y: float, yaw: float, obstacles=None, margin: fl
     return not any(_square_hits_box(x, y, yaw, half, b) for b in (obstacles or _obstacles(world)))
 
 
+def clear_behind(world, x: float, y: float, yaw: float) -> tuple[float, float, float] | None:
+    """The pose (x, y, yaw), or as little behind it as the floor's clearance needs (up to 16 cm back,
+    where what the station serves is still within the arms' reach); None when none of those is clear."""
+    for back in (0.0, 0.04, 0.08, 0.12, 0.16):
+        px, py = x - back * math.cos(yaw), y - back * math.sin(yaw)
+        if pose_clear(world, px, py, yaw):
+            return (px, py, yaw)
+    return None
+
+
 def turn_clear(world, x: float, y: float, obstacles=None) -> bool:
     """Room to turn in place: the square's circumscribed circle touches nothing."""
     r = (BASE_COLLISION_SIZE / 2 + MARGIN) * math.sqrt(2)

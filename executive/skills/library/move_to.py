@@ -6,7 +6,7 @@ import math
 from collections.abc import Iterator
 
 from executive.hw.motion import Motion, Unreachable, route_motion
-from executive.hw.navigation import pose_clear
+from executive.hw.navigation import clear_behind
 from executive.hw.world import World
 import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
@@ -34,11 +34,9 @@ def empty_motion(world: World) -> Motion:
 
 def clear_station(world: World, name: str) -> tuple[float, float, float]:
     """The station, or as close behind it as the floor allows while `name` stays within reach."""
-    x, y, yaw = world.station(name)
-    for back in (0.0, 0.04, 0.08, 0.12, 0.16):
-        px, py = x - back * math.cos(yaw), y - back * math.sin(yaw)
-        if pose_clear(world, px, py, yaw):
-            return (px, py, yaw)
+    pose = clear_behind(world, *world.station(name))
+    if pose is not None:
+        return pose
     raise Unreachable(f"the robot cannot stand in front of {name}: it lies too far back for the arms to reach")
 
 
