@@ -6,9 +6,10 @@ uses these helpers still registers its options without loading them (see executi
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
-from typing import Any
+from typing import Any, Iterator
 
 from typing import TYPE_CHECKING
 
@@ -25,6 +26,20 @@ def open_library(args) -> Library:
         return Library(args.library or default_directory())
     except ValueError as exc:
         raise InputError(str(exc)) from exc
+
+
+@contextlib.contextmanager
+def library_open(args, *input_errors: type[Exception], prefix: str = "") -> Iterator[Library]:
+    """The library for one command's reads and writes, closed on the way out. The exceptions listed are
+    the user's mistakes (an unknown id, nothing to learn): they leave as InputError (exit 2) with
+    `prefix` before their text; anything else stays an internal error."""
+    library = open_library(args)
+    try:
+        yield library
+    except input_errors as exc:
+        raise InputError(f"{prefix}{exc}") from exc
+    finally:
+        library.close()
 
 
 def scenario_arg(name: str) -> Scenario:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from executive.commands.common import emit, open_library
+from executive.commands.common import emit, library_open
 from executive.errors import EXIT_FAILED, EXIT_HELP, InputError
 
 
@@ -30,15 +30,9 @@ def run(args) -> int:
 
     if args.max_steps < 1:
         raise InputError("--max-steps must be at least 1")
-    library = open_library(args)
-    try:
-        try:
-            result = correct_at(library, args.id, args.step, args.instruction, instructor=args.instructor,
-                                run=not args.no_run, max_steps=args.max_steps)
-        except ReplayError as exc:
-            raise InputError(f"correction refused, nothing stored: {exc}") from exc
-    finally:
-        library.close()
+    with library_open(args, ReplayError, prefix="correction refused, nothing stored: ") as library:
+        result = correct_at(library, args.id, args.step, args.instruction, instructor=args.instructor,
+                            run=not args.no_run, max_steps=args.max_steps)
     out = result.run
     if args.json:
         emit({"record": result.record, "step": result.step, "text": result.text, "replaces": result.replaces,

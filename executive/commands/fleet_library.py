@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from executive.commands.common import emit, open_library
+from executive.commands.common import emit, library_open, open_library
 from executive.errors import InputError
 
 
@@ -88,14 +88,8 @@ def pull(args, robot: str, name: str) -> int:
         doc = fetch(session, robot, name, args.timeout, _where(args))
     finally:
         session.close()
-    library = open_library(args)
-    try:
-        try:
-            out = store(library, doc)
-        except FleetError as exc:
-            raise InputError(str(exc)) from None
-    finally:
-        library.close()
+    with library_open(args, FleetError) as library:
+        out = store(library, doc)
     o = out["origin"]
     if args.json:
         emit(out)

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from executive.commands.common import emit, open_library
-from executive.errors import InputError
+from executive.commands.common import emit, library_open
 from executive.session.learning import NothingToLearn, learn_task
 
 
@@ -17,13 +16,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    library = open_library(args)
-    try:
+    with library_open(args, NothingToLearn) as library:
         report = learn_task(library, args.task, include_failed=args.include_failed)
-    except NothingToLearn as exc:
-        raise InputError(str(exc)) from exc
-    finally:
-        library.close()
     if args.json:
         emit(report.to_json())
     else:

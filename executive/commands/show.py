@@ -14,7 +14,7 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
-from executive.commands.common import open_library
+from executive.commands.common import library_open
 from executive.errors import InputError
 
 PART_FORMAT = "executive.policy-part"  # a subtask's diagram stored on its own (decision/hierarchy.py)
@@ -69,14 +69,8 @@ def _signature(part: dict) -> str:
 
 
 def run(args) -> int:
-    library = open_library(args)
-    try:
-        try:
-            version, diagrams, signatures = _diagrams(library, args)
-        except ValueError as exc:
-            raise InputError(str(exc)) from exc
-    finally:
-        library.close()
+    with library_open(args, ValueError) as library:
+        version, diagrams, signatures = _diagrams(library, args)
     if args.diagram is not None:
         if args.diagram not in diagrams:
             raise InputError(f"--diagram {args.diagram!r} is not part of {args.task}'s policy; its diagrams: "
