@@ -145,8 +145,7 @@ class LinkServer:
                 for name, answer in (queries or {}).items()]
             # one robot, one name: two daemons under one name would split the commands and interleave seq
             started = time.perf_counter()
-            self._await_connections(config)
-            if any(r.ok is not None for r in self._session.liveliness().get(self.keys.alive, timeout=1.0)):
+            if self._another_daemon(config):
                 raise LinkError(f"another daemon already serves robot {self.keys.robot!r} on this network (its"
                                 f" liveliness token {self.keys.alive} exists); stop it, or give this one another"
                                 " --robot name")
@@ -157,26 +156,34 @@ class LinkServer:
             self._session.close()
             raise
 
-    def _await_connections(self, config: zenoh.Config, limit: float = 3.0) -> None:
-        """The alive check only sees daemons this session is already connected to. A daemon given
-        endpoints to connect to waits (up to `limit` s) until one of them is up, else on a loaded
-        machine the check ran before the connection and two daemons served one name (measured: the
-        second daemon of tests/security/test_ownership.py started in 2 of 3 runs at load 12)."""
+    def _another_daemon(self, config: zenoh.Config, connect_limit: float = 3.0, settle: float = 0.3) -> bool:
+        """Whether another daemon's alive token is visible. The check only sees daemons this session
+        is connected to, and is answered from the declarations received so far (in ~0.1 ms). So a
+        daemon given endpoints to connect to first waits (up to `connect_limit` s) for a connection,
+        then looks again for `settle` s while the peer's declarations arrive: on a loaded machine the
+        single early check missed the first daemon and a second one served the same name (measured:
+        tests/security/test_ownership.py failed 1 in 2 runs at load 12)."""
+        def visible(timeout: float) -> bool:
+            return any(r.ok is not None for r in self._session.liveliness().get(self.keys.alive, timeout=timeout))
         try:
             endpoints = json.loads(config.get_json("connect/endpoints"))
         except Exception:
-            return
+            endpoints = []
         if isinstance(endpoints, dict):  # per-mode lists in a JSON5 file
             endpoints = [e for eps in endpoints.values() for e in (eps or [])]
         if not endpoints:
-            return
+            return visible(1.0)
         info = self._session.info
-        deadline = time.monotonic() + limit
-        while time.monotonic() < deadline:
-            if info.peers_zid() or info.routers_zid():
-                return
+        deadline = time.monotonic() + connect_limit
+        while not (info.peers_zid() or info.routers_zid()) and time.monotonic() < deadline:
             time.sleep(0.01)
-        log.debug("no connection to %s after %.0f s; checking for another daemon anyway", endpoints, limit)
+        deadline = time.monotonic() + settle
+        while True:
+            if visible(1.0):
+                return True
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(0.02)
 
     def _callback(self, kind: str) -> Callable[[zenoh.Query], None]:
         if self._submit is not None:
