@@ -288,8 +288,10 @@ def frame_ages(seconds: float, browser) -> tuple[list[float], list[float], dict]
     try:
         page = browser.new_context().new_page()
         page.add_init_script("localStorage.setItem('executive.tutorial.done','1'); localStorage.setItem('executive.mute','1');")
+        loaded = time.monotonic()
         page.goto(robot.url)
         page.wait_for_function("executivePage.frames.length > 0")
+        render_first = time.monotonic() - loaded  # acceptance 4: the camera view within 2 s of loading
         start = page.evaluate("executivePage.frames.length")
         raw_ages.clear()
         deadline = time.monotonic() + seconds
@@ -299,6 +301,7 @@ def frame_ages(seconds: float, browser) -> tuple[list[float], list[float], dict]
             i += 1
         ages = page.evaluate(f"executivePage.frames.slice({start}).map(f => f.age)")
         render = robot.client.ask("view", {})["render"]
+        render["first_image_s"] = render_first
         return ages, list(raw_ages), render
     finally:
         robot.close()
@@ -353,6 +356,8 @@ def main() -> None:
           f"{'ok' if ages and max(ages) <= 0.5 else 'MISSED (max)'}")
     print(f"{'camera frame age, raw Zenoh subscriber':<52} {stats(raw_ages)}")
     print(f"{'frames per second while moving (page)':<52} {len(ages) / args.seconds:8.2f}")
+    first = render["first_image_s"]
+    print(f"{'first camera image after page.goto (s)':<52} {first:8.2f}   target <= 2 s  {'ok' if first <= 2 else 'MISSED'}")
     print(f"daemon render + PNG per frame: median {render['median_ms']} ms, max {render['max_ms']} ms"
           f" over the last {render['frames']} frames")
     print(f"\n{'motion script (' + str(args.moves) + ' moves)':<34} {'camera on':>10} {'camera off':>11} {'slower':>8}")
