@@ -6,7 +6,7 @@ const $ = (id) => document.getElementById(id);
 const LS = { mute: "executive.mute", tutorial: "executive.tutorial.done", instructor: "executive.instructor" };
 
 const page = {
-  ws: null, rid: 0, pending: new Map(), vocab: null, state: null, mode: "idle",
+  ws: null, rid: 0, pending: new Map(), greeted: false, greetWaiters: new Set(), vocab: null, state: null, mode: "idle",
   builder: { verb: null, words: [], answer: null }, refs: new Map(), help: null,
   lastRefusal: null, progressRows: new Map(),
   frames: [],  // camera frames shown: their age when shown (tests and bench/gui.py read it)
@@ -20,6 +20,7 @@ function connect() {
   page.ws = ws;
   ws.onopen = () => setConn("connected to the page server", "");
   ws.onclose = () => {
+    page.greeted = false;
     setConn("disconnected — reconnecting…", "down");
     for (const [, resolve] of page.pending) resolve({ ok: false, error: "the page lost its server connection" });
     page.pending.clear();
@@ -43,12 +44,23 @@ function connect() {
   };
 }
 
-function request(op, field, name, body) {
+/** Resolves once the server's hello has been shown (true), or after `ms` without one (false). A button
+ * pressed while the page is still connecting waits for it instead of failing: the hello redraws the log,
+ * so a command sent before it would lose its own entries (a phone on a busy network clicks that fast). */
+function greeted(ms) {
+  if (page.greeted && page.ws && page.ws.readyState === WebSocket.OPEN) return Promise.resolve(true);
   return new Promise((resolve) => {
-    if (!page.ws || page.ws.readyState !== WebSocket.OPEN) {
-      resolve({ ok: false, error: "the page is not connected to its server" });
-      return;
-    }
+    const timer = setTimeout(() => { page.greetWaiters.delete(done); resolve(false); }, ms);
+    const done = () => { clearTimeout(timer); resolve(true); };
+    page.greetWaiters.add(done);
+  });
+}
+
+async function request(op, field, name, body) {
+  if (!(page.greeted && page.ws && page.ws.readyState === WebSocket.OPEN) && !(await greeted(10000))) {
+    return { ok: false, error: "the page is not connected to its server (waited 10 s); it keeps trying" };
+  }
+  return new Promise((resolve) => {
     const rid = ++page.rid;
     page.pending.set(rid, resolve);
     page.ws.send(JSON.stringify({ op, [field]: name, body, rid }));
@@ -80,6 +92,9 @@ function onHello(msg) {
   for (const fb of msg.history || []) onFeedback(fb, false);
   if (msg.vocabulary) setVocabulary(msg.vocabulary);
   if (msg.state) onState(msg.state);
+  page.greeted = true;
+  for (const done of page.greetWaiters) done();
+  page.greetWaiters.clear();
 }
 
 // ---------------------------------------------------------------- vocabulary, builder
