@@ -46,6 +46,13 @@ RELATION_SYNONYMS: dict[str, str] = {
     "left of": "left of", "to the left of": "left of", "right of": "right of", "to the right of": "right of",
 }
 
+#: everyday words for a world's things → the word the scenarios use (applied only when the world has it)
+NAME_SYNONYMS: dict[str, str] = {
+    "fridge": "refrigerator", "icebox": "refrigerator", "cooker": "stove", "hob": "stove",
+    "saucepan": "sauce pan", "basin": "sink", "worktop": "counter",
+    "countertop": "counter", "kitchen counter": "counter", "kitchen table": "dining table",
+}
+
 #: unit words → canonical unit
 _UNITS = {"tbsp": "tbsp", "tbs": "tbsp", "tbsps": "tbsp", "tablespoon": "tbsp", "tablespoons": "tbsp",
           "cup": "cup", "cups": "cup", "min": "min", "mins": "min", "minute": "min", "minutes": "min",
@@ -97,6 +104,10 @@ class Lexicon:
         hit = by_lower.get(name.lower())
         if hit is not None:
             return hit
+        name = self._everyday(name)
+        hit = by_lower.get(name.lower())
+        if hit is not None:
+            return hit
         if movable and name.lower() in {n.lower() for n in self.fixtures}:
             raise LanguageError(
                 f"'{name}' is a fixture and cannot be the {role}; movable objects are: "
@@ -107,6 +118,19 @@ class Lexicon:
         raise LanguageError(
             f"unknown {role} '{name}'.{hint} Valid {'objects' if movable else 'names'}: "
             f"{', '.join(sorted(pool))}", closest)
+
+
+    def _everyday(self, name: str) -> str:
+        """What a newcomer calls a thing, in the world's spelling: an everyday word ("fridge") or the last
+        words of exactly one name ("table" when the world has one table, "dining table"). Ambiguous or
+        unknown words stay as typed, so the caller's error lists the valid names."""
+        names = {n.lower(): n for n in self.names}
+        low = " ".join(name.lower().split())
+        synonym = NAME_SYNONYMS.get(low)
+        if synonym is not None and synonym in names:
+            return names[synonym]
+        tail = [n for key, n in names.items() if key.endswith(" " + low)]
+        return tail[0] if len(tail) == 1 else name
 
 
 def _split_verb(text: str, allowed: tuple[str, ...]) -> tuple[str, str]:
