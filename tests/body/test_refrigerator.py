@@ -35,6 +35,16 @@ def _run(world, text, log=None):
     return run
 
 
+def _opening(kitchen):
+    """From the start, at the refrigerator, an `open` begun and not yet stepped: (world, door, run)."""
+    world, start = kitchen
+    world.restore(start)
+    assert _run(world, "move to refrigerator").status == "success"
+    run = SkillRun(world, parse("open refrigerator", world.scenario.lexicon()))
+    assert run.start() == "running"
+    return world, world.doors["refrigerator"], run
+
+
 @pytest.fixture(scope="module")
 def kitchen():
     with World(load_scenario("table_setting")) as world:
@@ -89,12 +99,7 @@ def test_open_swings_the_door_past_the_threshold_and_close_brings_it_back(kitche
 
 def test_the_hand_holds_the_handle_while_the_door_turns(kitchen):
     """Mid-swing, the tool frame is on the handle bar and the door stands part-way open."""
-    world, start = kitchen
-    world.restore(start)
-    fridge = world.doors["refrigerator"]
-    assert _run(world, "move to refrigerator").status == "success"
-    run = SkillRun(world, parse("open refrigerator", world.scenario.lexicon()))
-    assert run.start() == "running"
+    world, fridge, run = _opening(kitchen)
     seen = []
     while run.step() == "running":
         a = fridge.angle()
@@ -156,12 +161,7 @@ def test_what_is_behind_the_closed_door_cannot_be_picked_until_it_is_opened():
 def test_a_swing_halted_half_way_can_be_finished_or_undone(kitchen):
     """Halted with the hand on the handle and the door half open (the base beside the door, the door
     over the station): `close` swings it back from there, and the robot can go on."""
-    world, start = kitchen
-    world.restore(start)
-    fridge = world.doors["refrigerator"]
-    assert _run(world, "move to refrigerator").status == "success"
-    run = SkillRun(world, parse("open refrigerator", world.scenario.lexicon()))
-    assert run.start() == "running"
+    world, fridge, run = _opening(kitchen)
     while fridge.angle() < 0.8:
         assert run.step() == "running"
     run.halt()

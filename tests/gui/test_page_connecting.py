@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import pytest
 
-from daemon_helpers import DaemonProcess
 from executive.memory import Library
-from gui_helpers import PageServer, log_texts, wait_log
+from gui_helpers import log_texts, wait_log
 
 pytestmark = [pytest.mark.browser, pytest.mark.daemon, pytest.mark.slow]
 
@@ -36,30 +35,21 @@ SLOW_SOCKET = """
 """
 
 
-def test_start_pressed_while_the_page_connects_starts_the_demonstration(tmp_path, browser):
-    daemon = DaemonProcess(tmp_path / "lib", speed=0.0)
-    server = None
-    try:
-        daemon.client()
-        server = PageServer(daemon.endpoint)
-        server.wait_ready()
-        context = browser.new_context(viewport={"width": 390, "height": 844})
-        context.add_init_script("localStorage.setItem('executive.tutorial.done', '1');"
-                                "localStorage.setItem('executive.mute', '1');")
-        context.add_init_script(SLOW_SOCKET)
-        page = context.new_page()
-        page.goto(server.url)
-        assert page.evaluate("executivePage.ws.readyState") == 0  # still connecting when the person presses
-        page.get_by_role("textbox", name="Instructor").fill("p45")
-        page.get_by_role("button", name="Start demonstration").click()
-        started = wait_log(page, lambda t: "started" in t, timeout=30)
-        assert "not connected" not in " ".join(log_texts(page)), log_texts(page)
-        assert "demonstration" in started, started
-        context.close()
-    finally:
-        if server is not None:
-            server.close()
-        daemon.close()
+def test_start_pressed_while_the_page_connects_starts_the_demonstration(tmp_path, robot, browser):
+    _daemon, server = robot
+    context = browser.new_context(viewport={"width": 390, "height": 844})
+    context.add_init_script("localStorage.setItem('executive.tutorial.done', '1');"
+                            "localStorage.setItem('executive.mute', '1');")
+    context.add_init_script(SLOW_SOCKET)
+    page = context.new_page()
+    page.goto(server.url)
+    assert page.evaluate("executivePage.ws.readyState") == 0  # still connecting when the person presses
+    page.get_by_role("textbox", name="Instructor").fill("p45")
+    page.get_by_role("button", name="Start demonstration").click()
+    started = wait_log(page, lambda t: "started" in t, timeout=30)
+    assert "not connected" not in " ".join(log_texts(page)), log_texts(page)
+    assert "demonstration" in started, started
+    context.close()
     with Library(tmp_path / "lib") as library:
         demos = library.demonstrations("hanoi")
     assert [d.instructor for d in demos] == ["p45"]  # the one press made exactly one demonstration

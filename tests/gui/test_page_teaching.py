@@ -17,22 +17,6 @@ from gui_helpers import ARTEFACTS, PageServer, log_texts, new_page, send_and_wai
 pytestmark = [pytest.mark.browser, pytest.mark.daemon, pytest.mark.slow]
 
 
-@pytest.fixture
-def robot(tmp_path):
-    """A Hanoi daemon (fast motion) and its page server."""
-    daemon = DaemonProcess(tmp_path / "lib", speed=0.0)
-    server = None
-    try:
-        daemon.client()
-        server = PageServer(daemon.endpoint)
-        server.wait_ready()
-        yield daemon, server
-    finally:
-        if server is not None:
-            server.close()
-        daemon.close()
-
-
 def _step_view(step) -> dict:
     """What a demonstration step means (times and wall clocks differ between any two runs)."""
     return {k: getattr(step, k) for k in ("index", "instruction", "chosen_by", "instructor", "result", "reason",
