@@ -205,12 +205,9 @@ class LinkServer:
         def on_query(query: zenoh.Query) -> None:
             try:
                 key = str(query.key_expr)
-                payload = query.payload.to_bytes() if query.payload is not None else b""
-                try:
-                    request = self._bind_instructor(kind, key, parse_request(kind, payload))
-                except RequestError as exc:
-                    self._count("invalid")
-                    self._reply(query, key, Verdict.reject(str(exc)))
+                request = self._request(kind, key, query)
+                if isinstance(request, Verdict):
+                    self._reply(query, key, request)
                     return
                 pending = Pending(self, kind, request, query, key, self.verdict_timeout)
                 with self._pending_lock:
@@ -305,14 +302,19 @@ class LinkServer:
                 log.exception("replying to a %s query failed", name)
         return on_query
 
-    def _verdict(self, kind: str, key: str, query: zenoh.Query) -> Verdict:
+    def _request(self, kind: str, key: str, query: zenoh.Query) -> Request | Verdict:
+        """The query's request, validated and bound to the key's instructor, or the refusal saying why."""
         payload = query.payload.to_bytes() if query.payload is not None else b""
         try:
-            request = parse_request(kind, payload)
-            request = self._bind_instructor(kind, key, request)
+            return self._bind_instructor(kind, key, parse_request(kind, payload))
         except RequestError as exc:
             self._count("invalid")
             return Verdict.reject(str(exc))
+
+    def _verdict(self, kind: str, key: str, query: zenoh.Query) -> Verdict:
+        request = self._request(kind, key, query)
+        if isinstance(request, Verdict):
+            return request
         try:
             started = time.perf_counter()
             verdict = self._handler(kind, request)
