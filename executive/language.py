@@ -17,6 +17,7 @@ what gets recorded and echoed, and parsing a canonical text gives it back unchan
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 from dataclasses import dataclass, field
 
@@ -91,16 +92,35 @@ class Lexicon:
     verbs: tuple[str, ...] = VERBS
     subtasks: frozenset[str] = field(default_factory=frozenset)
 
-    @property
+    # Derived tables, made once per lexicon (cached_property writes the frozen instance's __dict__):
+    # every instruction on the command's critical path looks names up here (measured: parse took
+    # ~75 µs in the daemon, most of it rebuilding these per call).
+    @functools.cached_property
     def names(self) -> frozenset[str]:
         return self.objects | self.fixtures
+
+    @functools.cached_property
+    def _by_lower(self) -> dict[str, str]:
+        return {n.lower(): n for n in self.names}
+
+    @functools.cached_property
+    def _objects_by_lower(self) -> dict[str, str]:
+        return {n.lower(): n for n in self.objects}
+
+    @functools.cached_property
+    def _fixtures_lower(self) -> frozenset[str]:
+        return frozenset(n.lower() for n in self.fixtures)
+
+    def lower_names(self, movable: bool = False) -> dict[str, str]:
+        """Lower-cased name → the scenario's spelling, of the objects (`movable`) or of every name."""
+        return self._objects_by_lower if movable else self._by_lower
 
     def canonical(self, name: str, role: str, *, movable: bool = False) -> str:
         """The scenario's spelling of `name`, or a LanguageError naming the closest valid names."""
         pool = self.objects if movable else self.names
         if not pool:
             return name
-        by_lower = {n.lower(): n for n in pool}
+        by_lower = self.lower_names(movable)
         hit = by_lower.get(name.lower())
         if hit is not None:
             return hit
@@ -108,7 +128,7 @@ class Lexicon:
         hit = by_lower.get(name.lower())
         if hit is not None:
             return hit
-        if movable and name.lower() in {n.lower() for n in self.fixtures}:
+        if movable and name.lower() in self._fixtures_lower:
             raise LanguageError(
                 f"'{name}' is a fixture and cannot be the {role}; movable objects are: "
                 f"{', '.join(sorted(self.objects))}")
@@ -124,7 +144,7 @@ class Lexicon:
         """What a newcomer calls a thing, in the world's spelling: an everyday word ("fridge") or the last
         words of exactly one name ("table" when the world has one table, "dining table"). Ambiguous or
         unknown words stay as typed, so the caller's error lists the valid names."""
-        names = {n.lower(): n for n in self.names}
+        names = self._by_lower
         low = " ".join(name.lower().split())
         synonym = NAME_SYNONYMS.get(low)
         if synonym is not None and synonym in names:
@@ -133,11 +153,16 @@ class Lexicon:
         return tail[0] if len(tail) == 1 else name
 
 
+@functools.lru_cache(maxsize=64)
+def _verb_candidates(allowed: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
+    """Every verb spelling a world accepts, longest first, with its number of words."""
+    return tuple((c, len(c.split(" "))) for c in sorted(set(VERBS) | set(VERB_SYNONYMS) | set(allowed),
+                                                        key=lambda v: -len(v)))
+
+
 def _split_verb(text: str, allowed: tuple[str, ...]) -> tuple[str, str]:
     words = text.split(" ")
-    candidates = sorted(set(VERBS) | set(VERB_SYNONYMS) | set(allowed), key=lambda v: -len(v))
-    for cand in candidates:
-        n = len(cand.split(" "))
+    for cand, n in _verb_candidates(tuple(allowed)):
         if " ".join(words[:n]) == cand:
             verb = VERB_SYNONYMS.get(cand, cand)
             if verb not in allowed:
@@ -243,7 +268,7 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
         if not name:
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
         pool = lex.objects if movable else lex.names
-        if pool and name.lower() not in {n.lower() for n in pool}:
+        if pool and name.lower() not in lex.lower_names(movable):
             name = _bare(name)  # the scenario's own name wins over dropping an article
         elif not pool:
             name = _bare(name)
@@ -283,7 +308,7 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
         m = re.match(r"^(.+?) (?:into|in|onto) (.+?) " + _AMOUNT_TAIL + "$", rest)
         if not m:
             m2 = re.match(r"^(.+?) (?:into|in|onto) (.+)$", rest)
-            if m2 and lex.names and m2.group(2) not in {n.lower() for n in lex.names}:
+            if m2 and lex.names and m2.group(2) not in lex.lower_names():
                 # the reference is known except for a trailing amount that did not parse
                 for name in sorted(lex.names, key=len, reverse=True):
                     if m2.group(2).startswith(name.lower() + " "):

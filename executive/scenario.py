@@ -14,6 +14,7 @@ import json
 import math
 import os
 import tomllib
+import weakref
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -258,6 +259,19 @@ class Goal(_Strict):
         return {"recipe": self.recipe} if self.recipe is not None else {}
 
 
+#: Scenario → its lexicons by subtask set, kept outside the model (a private attribute would take part
+#: in the model's equality) and dropped with the scenario
+_LEXICONS: dict[int, dict] = {}
+
+
+def _lexicons(scenario: "Scenario") -> dict:
+    cache = _LEXICONS.get(id(scenario))
+    if cache is None:
+        cache = _LEXICONS[id(scenario)] = {}
+        weakref.finalize(scenario, _LEXICONS.pop, id(scenario), None)
+    return cache
+
+
 class Scenario(_Strict):
     name: str
     description: str = ""
@@ -371,9 +385,17 @@ class Scenario(_Strict):
         return [f.name for f in self.fixtures]
 
     def lexicon(self, subtasks: frozenset[str] = frozenset()) -> Lexicon:
-        verbs = tuple(v for v in VERBS if v in self.verbs) + tuple(v for v in self.verbs if v not in VERBS)
-        return Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
-                       verbs=verbs, subtasks=subtasks)
+        """The scenario's names and verbs (with `subtasks`); one Lexicon per distinct `subtasks`, kept, so
+        that its lookup tables are built once rather than on every instruction (the model is frozen)."""
+        cache = _lexicons(self)
+        lex = cache.get(subtasks)
+        if lex is None:
+            verbs = tuple(v for v in VERBS if v in self.verbs) + tuple(v for v in self.verbs if v not in VERBS)
+            lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
+                          verbs=verbs, subtasks=frozenset(subtasks))
+            if len(cache) < 64:  # subtask sets grow with the library; a few are live at once
+                cache[subtasks] = lex
+        return lex
 
     def goal(self, name: str | None = None) -> Goal:
         key = name or self.default_goal
