@@ -192,7 +192,10 @@ class Daemon:
     # -- what the daemon publishes ------------------------------------------------------------------
     def publish_state(self) -> None:
         state = perceive(self.world).to_dict()
-        self.link.publish_state(state, self.mode, self.running_text())
+        running = self.running_text()
+        self.link.publish_state(state, self.mode, running)
+        # what the loop compares with: a step's end published here is not published again by serve()
+        self._last_running = running
         self._last_state = time.perf_counter()
         self.frames.saw(self.world, state)
 
@@ -338,7 +341,6 @@ class Daemon:
                 break
             if moved and self.running_text() != self._last_running or \
                     moved and time.perf_counter() - self._last_state >= STATE_PERIOD:
-                self._last_running = self.running_text()
                 self.publish_state()
             self.frames.maybe_publish(self.world, moved)
 
