@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import argparse
+import os
 import signal
 import subprocess
 import sys
+import threading
+import time
 
 from executive.errors import InputError
 from executive.link import ConfigError, add_arguments, config_from_args
@@ -20,8 +24,26 @@ def register(sub) -> None:
     p.add_argument("--host", default="127.0.0.1", help="address to serve the page on (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=8080, help="port to serve the page on (default 8080)")
     p.add_argument("--quiet", action="store_true", help="no log lines on stderr")
+    p.add_argument("--exit-with", type=int, metavar="PID", help=argparse.SUPPRESS)  # `run --gui`: the daemon's pid
     add_arguments(p, "client")
     p.set_defaults(func=run)
+
+
+#: s between looks at whether the daemon that started this page server is still there
+PARENT_POLL = 0.5
+
+
+def exit_with(parent: int) -> None:
+    """Stop (as on SIGTERM) once `parent` is gone: a daemon killed with SIGKILL cannot stop its page
+    server, which would otherwise keep the port and show a page for a robot that is not there."""
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL)
+        os.kill(os.getpid(), signal.SIGTERM)  # uvicorn's own graceful shutdown
+        time.sleep(10)
+        os._exit(1)  # it did not stop: do not outlive the daemon anyway
+
+    threading.Thread(target=watch, name="exit-with-daemon", daemon=True).start()
 
 
 def run(args) -> int:
@@ -40,6 +62,9 @@ def run(args) -> int:
         raise InputError(str(exc)) from exc
     from executive.gui.server import serve
 
+    if args.exit_with is not None:
+        exit_with(args.exit_with)
+
     if not args.quiet:
         print(f"executive gui: the teaching page for l3d/{args.robot} is at http://{args.host}:{args.port}/",
               file=sys.stderr, flush=True)
@@ -52,7 +77,8 @@ def spawn(*, robot: str, connect: str, host: str, port: int, library: str | None
     cmd = [sys.executable, "-m", "executive"]
     if library:
         cmd += ["--library", library]
-    cmd += ["gui", "--robot", robot, "--connect", connect, "--host", host, "--port", str(port)]
+    cmd += ["gui", "--robot", robot, "--connect", connect, "--host", host, "--port", str(port),
+            "--exit-with", str(os.getpid())]
     if quiet:
         cmd.append("--quiet")
     return subprocess.Popen(cmd)
