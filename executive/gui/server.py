@@ -176,13 +176,13 @@ class Bridge:
                 self.client.keys.command_for(kind, who)
             except ValueError as exc:
                 return {"ok": False, "id": None, "error": f"Instructor: {exc}"}
-            return await asyncio.to_thread(self.client.send, kind, body, 10.0, instructor=who)
-        return await asyncio.to_thread(self.client.send, kind, body, 10.0)
+            return await self.client.send_async(kind, body, 10.0, instructor=who)
+        return await self.client.send_async(kind, body, 10.0)
 
     async def ask(self, name: str, body: dict) -> dict:
         if name not in QUERIES:
             return {"ok": False, "error": f"unknown query {name!r}; valid: {', '.join(QUERIES)}"}
-        return await asyncio.to_thread(self.client.ask, name, body, 10.0)
+        return await self.client.ask_async(name, body, 10.0)
 
     async def serve_page(self, ws: WebSocket) -> None:
         await ws.accept()

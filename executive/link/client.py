@@ -7,6 +7,7 @@ are queued as they arrive so a caller can wait for "the success for my command" 
 
 from __future__ import annotations
 
+import asyncio
 import json
 import logging
 import queue
@@ -156,33 +157,90 @@ class LinkClient:
 
         Sent on the instructor's own key when `instructor` (or the client's `instructor`) is set,
         else on the plain key `l3d/<robot>/<kind>`."""
-        who = instructor if instructor is not None else self.instructor
-        key = self.keys.command_for(kind, who) if who is not None else self.keys.command(kind)
-        return self._query(key, payload, timeout)
+        return self._query(self._command_key(kind, instructor), payload, timeout)
 
     def ask(self, name: str, payload: Mapping[str, Any] | None = None, timeout: float = 5.0) -> Message:
         """The daemon's answer to a data query (`vocabulary`, `choices`, `view`, `library`; docs/protocol.md)."""
         return self._query(self.keys.query(name), payload or {}, timeout)
 
-    def _query(self, key: str, payload: Mapping[str, Any] | bytes | str, timeout: float) -> Message:
+    async def send_async(self, kind: str, payload: Mapping[str, Any] | bytes | str, timeout: float = 5.0, *,
+                         instructor: str | None = None) -> Message:
+        """`send` for an asyncio caller: the query leaves from the caller's own thread at once and the
+        event loop is woken by the reply, so no worker thread has to be woken first (the page server's
+        path: a thread-pool wake-up costs 0.1-0.5 ms on a small machine, and a Zenoh callback that is
+        not run directly starts a thread per query). Same key, body, verdict and NoReply as `send`."""
+        return await self._query_async(self._command_key(kind, instructor), payload, timeout)
+
+    async def ask_async(self, name: str, payload: Mapping[str, Any] | None = None,
+                        timeout: float = 5.0) -> Message:
+        """`ask` for an asyncio caller (see `send_async`)."""
+        return await self._query_async(self.keys.query(name), payload or {}, timeout)
+
+    def _command_key(self, kind: str, instructor: str | None) -> str:
+        who = instructor if instructor is not None else self.instructor
+        return self.keys.command_for(kind, who) if who is not None else self.keys.command(kind)
+
+    def _get(self, key: str, payload: Mapping[str, Any] | bytes | str, timeout: float, handler: Any = None):
         if isinstance(payload, Mapping):
             body = json.dumps(dict(payload)).encode()
         elif isinstance(payload, str):
             body = payload.encode()
         else:
             body = bytes(payload)
-        replies = self._session.get(key, payload=body, encoding=_JSON, timeout=timeout,
-                                    congestion_control=zenoh.CongestionControl.BLOCK)
-        for reply in replies:
-            if reply.ok is not None:
-                try:
-                    return json.loads(reply.ok.payload.to_bytes())
-                except ValueError:
-                    raise NoReply(f"the reply on {key} is not JSON: {reply.ok.payload.to_bytes()[:80]!r}") from None
-            raise NoReply(f"{key} answered with an error: {reply.err.payload.to_string()}")
+        return self._session.get(key, handler, payload=body, encoding=_JSON, timeout=timeout,
+                                 congestion_control=zenoh.CongestionControl.BLOCK)
+
+    def _query(self, key: str, payload: Mapping[str, Any] | bytes | str, timeout: float) -> Message:
+        for reply in self._get(key, payload, timeout):
+            return self._decode(key, reply)
+        raise self._no_reply(key, timeout)
+
+    def _query_async(self, key: str, payload: Mapping[str, Any] | bytes | str, timeout: float) -> asyncio.Future:
+        """The first reply's decoded verdict (or its NoReply) as a future of the running loop."""
+        loop = asyncio.get_running_loop()
+        future = loop.create_future()
+        answered = False
+
+        def settle(outcome: Message | Exception) -> None:  # in the loop
+            if future.done():  # the caller gave up (cancelled) meanwhile
+                return
+            if isinstance(outcome, Exception):
+                future.set_exception(outcome)
+            else:
+                future.set_result(outcome)
+
+        def on_reply(reply: zenoh.Reply) -> None:  # in Zenoh's thread; only the first reply counts
+            nonlocal answered
+            if answered:
+                return
+            answered = True
+            try:
+                outcome: Message | Exception = self._decode(key, reply)
+            except NoReply as exc:
+                outcome = exc
+            loop.call_soon_threadsafe(settle, outcome)
+
+        def on_done() -> None:  # the query is over (every reply delivered, or the time-out)
+            if not answered:
+                loop.call_soon_threadsafe(settle, self._no_reply(key, timeout))
+
+        # indirect=False: run in Zenoh's own thread (the default starts a Python thread per query)
+        self._get(key, payload, timeout, zenoh.handlers.Callback(on_reply, on_done, indirect=False))
+        return future
+
+    @staticmethod
+    def _decode(key: str, reply: zenoh.Reply) -> Message:
+        if reply.ok is not None:
+            try:
+                return json.loads(reply.ok.payload.to_bytes())
+            except ValueError:
+                raise NoReply(f"the reply on {key} is not JSON: {reply.ok.payload.to_bytes()[:80]!r}") from None
+        raise NoReply(f"{key} answered with an error: {reply.err.payload.to_string()}")
+
+    def _no_reply(self, key: str, timeout: float) -> NoReply:
         state = "alive" if self.daemon_alive else "not seen"
-        raise NoReply(f"no reply on {key} within {timeout} s; the daemon for robot {self.keys.robot!r}"
-                      f" is {state} (is `executive run` running and reachable?)")
+        return NoReply(f"no reply on {key} within {timeout} s; the daemon for robot {self.keys.robot!r}"
+                       f" is {state} (is `executive run` running and reachable?)")
 
     def instruction(self, text: str, instructor: str | None = None, timeout: float = 5.0) -> Message:
         return self.send("instruction", {"text": text, "instructor": instructor or self.instructor}, timeout)
