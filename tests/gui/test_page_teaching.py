@@ -46,6 +46,7 @@ def test_hanoi_demonstration_by_clicks_equals_the_scripted_one(robot, browser, t
     page.get_by_role("textbox", name="Instruction").press("Enter")
     refusal = wait_log(page, lambda t: "pick up red disk" in t and t.startswith("REFUSED"), after=n)
     assert "move to red disk" in refusal or "top" in refusal, refusal
+    page.wait_for_function("document.getElementById('instruction').value === ''")  # cleared with the verdict
     assert "SUCCESS" in send_and_wait(page, "move to", "green disk")
     n = len(log_texts(page))
     page.get_by_role("button", name="Undo").click()
@@ -216,6 +217,36 @@ def test_sound_cues_are_made_ready_before_the_first_ack(robot, browser):
     made, first_ack = page.evaluate("[audioMade, firstAck]")
     assert first_ack is not None and len(made) == 1 and made[0] < first_ack, (made, first_ack)
     context.close()
+
+
+def test_send_clears_the_box_once_answered_but_keeps_what_was_typed_meanwhile(robot, browser):
+    """The box and the builder are tidied with the verdict (so the click itself draws nothing and the
+    ack is shown sooner); what the person typed or chose after pressing Send must survive that."""
+    _daemon, server = robot
+    page = new_page(browser, server.url)
+    page.wait_for_function("document.getElementById('conn').classList.contains('up')")
+    box = page.get_by_role("textbox", name="Instruction")
+    n = len(log_texts(page))
+    box.fill("move to blue disk")
+    box.press("Enter")
+    wait_log(page, lambda t: t.startswith("SUCCESS") and "move to blue disk" in t, after=n)
+    assert box.input_value() == ""
+    # typed anew in the click's own task, i.e. before any verdict can have arrived
+    n = len(log_texts(page))
+    page.evaluate("""() => { const box = document.getElementById('instruction');
+                             box.value = 'move to left peg'; document.getElementById('send').click();
+                             box.value = 'pick up'; }""")
+    wait_log(page, lambda t: t.startswith("SUCCESS") and "move to left peg" in t, after=n)
+    assert box.input_value() == "pick up"
+    # a verb chosen with the builder while a typed instruction is on its way stays chosen
+    n = len(log_texts(page))
+    box.fill("move to right peg")
+    page.evaluate("""() => { document.getElementById('send').click();
+                             document.querySelector('#verbs button[data-verb="move to"]').click(); }""")
+    wait_log(page, lambda t: t.startswith("SUCCESS") and "move to right peg" in t, after=n)
+    assert page.locator("#verbs button.chosen").all_inner_texts() == ["move to"]
+    assert box.input_value() == ""
+    page.context.close()
 
 
 BOXES_JS = """() => {

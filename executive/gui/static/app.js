@@ -181,13 +181,18 @@ async function sendInstruction() {
     return;
   }
   const kind = page.mode === "autonomous" ? "correction" : "instruction";
-  // send first, tidy up after: the instruction leaves in the click's own task, before any DOM work
+  // send first, tidy up once answered: the instruction leaves in the click's own task, and the builder
+  // and the box are cleared with the verdict (just after the ack), so the click itself changes nothing
+  // to draw and the page's main thread is idle when the ack arrives (clearing them at once cost a
+  // forced style and layout in the click's task and a frame that the ack then waited behind, measured)
   const verdict = command(kind, { text, instructor: instructor() }, text);
   clearTimeout(completeTimer);  // a completion pending for the sent text would only ask the daemon in vain
-  page.builder = { verb: null, words: [], answer: null };
-  $("instruction").value = "";
-  renderBuilder();
+  const builder = page.builder;
   await verdict;
+  // what the person did meanwhile stays: a builder they started again, or a box they typed into anew
+  if (page.builder === builder) page.builder = { verb: null, words: [], answer: null };
+  if ($("instruction").value.trim() === typed) $("instruction").value = "";
+  renderBuilder();
 }
 
 function instructor() {
