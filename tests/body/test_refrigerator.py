@@ -143,7 +143,8 @@ def test_what_is_behind_the_closed_door_cannot_be_picked_until_it_is_opened():
         assert _run(world, "move to refrigerator", contacts).status == "success"
         pick = _run(world, "pick up cup 1", contacts)
         assert pick.status == "refused"
-        assert "refrigerator door" in pick.reason, pick.reason
+        # said as a person would need it (the door, and what to say), not as the planner's contact
+        assert "door is closed" in pick.reason and "'open refrigerator'" in pick.reason, pick.reason
         assert world.support("cup 1") == "refrigerator"
         assert _run(world, "open refrigerator", contacts).status == "success"
         pick = _run(world, "pick up cup 1", contacts)
@@ -155,6 +156,19 @@ def test_what_is_behind_the_closed_door_cannot_be_picked_until_it_is_opened():
         assert _run(world, "close refrigerator", contacts).status == "success"
         assert perceive(world)["refrigerator"] == "closed"
         assert contacts == []
+
+
+def test_putting_into_the_closed_refrigerator_is_refused_naming_the_door_not_a_contact():
+    """Regression (a newcomer's table-setting script): `put cup 1 in refrigerator` with the door shut was
+    refused with "the refrigerator is in the way: robot link r_wrist_flex_link touches refrigerator"."""
+    with World(load_scenario("table_setting")) as world:
+        for text in ("move to cup 1", "pick up cup 1", "move to refrigerator"):
+            assert _run(world, text).status == "success", text
+        for text in ("put cup 1 in refrigerator", "put cup 1 in the fridge", "put cup 1 into refrigerator"):
+            put = _run(world, text)
+            assert put.status == "refused", text
+            assert "door is closed" in put.reason and "'open refrigerator'" in put.reason, put.reason
+            assert world.holder_of("cup 1") == "right"  # nothing happened
 
 
 @pytest.mark.slow

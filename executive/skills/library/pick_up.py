@@ -16,6 +16,7 @@ PICK_UP = SkillSpec(
     preconditions=(
         C("not_held", ("object",), "{object} is not already held"),
         C("at_object", ("object",), "the robot is at {object}", when="move_required"),
+        C("support_door_open", ("object",), "what {object} is in, if it has a door, is open"),
         C("gripper_free", ("gripper",), "a gripper is free"),
         C("top_of_stack", ("object",), "nothing is on top of {object}", when="stacking:hanoi"),
         C("carries_nothing", ("object",), "nothing rests on {object}'s top"),

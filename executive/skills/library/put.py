@@ -27,6 +27,7 @@ PUT = SkillSpec(
           " nothing on it, and {object} fits on it)"),
         C("ref_on_surface", ("ref", "relation"), "for left of / right of: {ref} rests on a surface"),
         C("at_ref", ("ref",), "the robot is at {ref}", when="move_required"),
+        C("ref_door_open", ("ref", "relation"), "a {ref} with a door is open (to put things in it)"),
         C("not_larger_on_smaller", ("object", "ref"), "{object} is not larger than the top of {ref}",
           when="stacking:hanoi"),
     ),
