@@ -41,9 +41,11 @@ def features(world: World) -> dict[str, str | bool | int]:
         for ingredient in o.contents:
             if o.choppable or o.cook_time:
                 out[f"{ingredient} state"] = food_state(world, ingredient)
+    # where each object rests, read once for every switch (support() reads poses and tests every fixture)
+    resting = {n: world.support(n) for n in world.objects} if k.switches else {}
     for fixture, on in k.switches.items():
         out[fixture] = "on" if on else "off"
-        held = [n for n in world.objects if world.holder_of(n) is None and world.support(n) == fixture]
+        held = [n for n, where in resting.items() if where == fixture]
         out[f"{fixture} holds"] = ", ".join(sorted(held)) or "nothing"
     if k.pan is not None:
         out["stirred since last addition"] = bool(k.stirred[k.pan])
