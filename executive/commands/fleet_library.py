@@ -15,6 +15,7 @@ import sys
 
 from executive.commands.common import emit, library_open, open_library
 from executive.errors import InputError
+from executive.link.keys import Keys
 
 
 class _From(argparse.Action):
@@ -72,7 +73,7 @@ def fetch(session, robot: str, name: str, timeout: float, where: str) -> dict:
                          f" away, or never connected); live robots: {', '.join(live) or 'none'}")
     errors = []
     for kind in ("subtask", "task"):
-        doc = ask(session, f"l3d/{robot}/library/{kind}/{name}", timeout)
+        doc = ask(session, Keys(robot).library_doc(kind, name), timeout)
         if doc is None:
             raise InputError(f"robot {robot!r} did not answer the library query within {timeout:g} s (it went away?)")
         if doc.get("ok"):
@@ -116,7 +117,7 @@ def search(args, words: list[str]) -> int:
         session = _session(args)
         try:
             for robot in live_robots(session, args.timeout):
-                idx = ask(session, f"l3d/{robot}/library/index", args.timeout)
+                idx = ask(session, Keys(robot).library_index, args.timeout)
                 if idx and idx.get("ok"):
                     entries += [{**e, "robot": robot} for e in idx["tasks"] + idx["subtasks"]]
                 else:

@@ -23,12 +23,13 @@ def register(sub) -> None:
 
 
 from executive.link.fleet import ask_json as ask, live_robots  # noqa: E402  (shared with the page and the daemon)
+from executive.link.keys import Keys  # noqa: E402
 
 
 def statuses(session, timeout: float = 2.0) -> list[dict]:
     out = []
     for robot in live_robots(session, timeout):
-        st = ask(session, f"l3d/{robot}/status", timeout) or {}
+        st = ask(session, Keys(robot).status, timeout) or {}
         out.append({"robot": robot, "scenario": st.get("scenario"), "mode": st.get("mode"), "task": st.get("task"),
                     "running": st.get("running")})
     return out

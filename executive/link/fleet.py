@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import json
 
+from executive.link.keys import ALIVE_ANY, Keys, robot_of_alive
+
 #: s a fleet query waits for the robots' answers
 TIMEOUT = 2.0
 
@@ -16,11 +18,9 @@ TIMEOUT = 2.0
 def live_robots(session, timeout: float = TIMEOUT) -> list[str]:
     """The robots with a liveliness token `l3d/<robot>/alive`, sorted."""
     names = set()
-    for reply in session.liveliness().get("l3d/*/alive", timeout=timeout):
-        if reply.ok is not None:
-            parts = str(reply.ok.key_expr).split("/")
-            if len(parts) == 3:
-                names.add(parts[1])
+    for reply in session.liveliness().get(ALIVE_ANY, timeout=timeout):
+        if reply.ok is not None and (robot := robot_of_alive(reply.ok.key_expr)) is not None:
+            names.add(robot)
     return sorted(names)
 
 
@@ -46,7 +46,7 @@ def fleet_skills(client, timeout: float = TIMEOUT) -> dict:
     for robot in live_robots(session, timeout):
         if robot == own:
             continue
-        idx = ask_json(session, f"l3d/{robot}/library/index", timeout)
+        idx = ask_json(session, Keys(robot).library_index, timeout)
         if not idx or not idx.get("ok"):
             silent.append(robot)
             continue

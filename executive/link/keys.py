@@ -21,6 +21,21 @@ QUERIES: tuple[str, ...] = ("view", "vocabulary", "choices", "library")
 
 _FORBIDDEN = set("/*$#?")
 
+#: every robot's liveliness token: how the fleet finds the robots on one network
+ALIVE_ANY = f"{PREFIX}/*/alive"
+
+
+def robot_of_alive(key_expr: str) -> str | None:
+    """The robot a liveliness key `l3d/<robot>/alive` announces, or None for any other key (and for a
+    token whose robot name no daemon could have: nothing can be asked under it)."""
+    parts = str(key_expr).split("/")
+    if len(parts) != 3 or parts[0] != PREFIX or parts[2] != "alive":
+        return None
+    try:
+        return check_robot(parts[1])
+    except ValueError:
+        return None
+
 
 #: longest instructor name: it is one key chunk and one ACL subject, and it is shown in every cue
 MAX_INSTRUCTOR = 64
@@ -110,6 +125,25 @@ class Keys:
     @property
     def alive(self) -> str:
         return f"{self.prefix}/alive"
+
+    # -- the fleet's keys (docs/protocol.md "Fleet"): one robot's library, served to the others --------
+    @property
+    def library_index(self) -> str:
+        return f"{self.prefix}/library/index"
+
+    def library_doc(self, kind: str, name: str) -> str:
+        """One library document, `l3d/<robot>/library/<kind>/<name>` (kind: task or subtask)."""
+        return f"{self.prefix}/library/{kind}/{name}"
+
+    @property
+    def library_docs(self) -> str:
+        """What the daemon serves for the fleet: every `library/<…>/…` key (the bare `library` key
+        is the page's own query)."""
+        return f"{self.prefix}/library/*/**"
+
+    @property
+    def status(self) -> str:
+        return f"{self.prefix}/status"
 
     def command(self, kind: str) -> str:
         """The queryable key of a command kind; unknown kinds name the valid ones."""

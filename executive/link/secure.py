@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from executive.link.keys import DEFAULT_ROBOT, check_instructor, check_robot
+from executive.link.keys import DEFAULT_ROBOT, Keys, check_instructor, check_robot
 
 #: what anybody with an account may watch: the daemon's publications and presence
 WATCH_KEYS = ("feedback", "state", "camera", "alive")
@@ -113,7 +113,7 @@ def _common(shared_memory: bool = False) -> dict:
 
 def access_control(robot: str, instructors: Sequence[str], observers: Sequence[str]) -> dict:
     """The daemon's policy: default deny; each instructor their own command keys; all listed users watch."""
-    prefix = f"l3d/{robot}"
+    prefix = Keys(robot).prefix
     watch = [f"{prefix}/{k}" for k in WATCH_KEYS]
     page = [f"{prefix}/{k}" for k in PAGE_QUERIES]
     rules = [

@@ -30,6 +30,8 @@ from typing import Any
 
 import zenoh
 
+from executive.link.keys import ALIVE_ANY, Keys, robot_of_alive
+
 log = logging.getLogger("executive.fleet")
 _JSON = zenoh.Encoding.APPLICATION_JSON
 
@@ -58,20 +60,20 @@ class FleetCache:
         self._wake = threading.Event()
         self._stop = threading.Event()
         self.refreshed = 0  # completed refresh rounds (tests and status wait on it)
-        self._token = session.liveliness().declare_subscriber("l3d/*/alive", self._on_alive, history=True)
+        self._token = session.liveliness().declare_subscriber(ALIVE_ANY, self._on_alive, history=True)
         self._thread = threading.Thread(target=self._loop, name="fleet-cache", daemon=True)
         self._thread.start()
 
     def _on_alive(self, sample: zenoh.Sample) -> None:  # Zenoh's thread: note it, wake the worker
-        parts = str(sample.key_expr).split("/")
-        if len(parts) != 3 or parts[1] == self.robot:
+        robot = robot_of_alive(sample.key_expr)
+        if robot is None or robot == self.robot:
             return
         with self._lock:
             if sample.kind == zenoh.SampleKind.PUT:
-                self._alive.add(parts[1])
+                self._alive.add(robot)
             else:
-                self._alive.discard(parts[1])
-                self._robots.pop(parts[1], None)  # a robot that went away offers nothing any more
+                self._alive.discard(robot)
+                self._robots.pop(robot, None)  # a robot that went away offers nothing any more
         self._wake.set()
 
     def _loop(self) -> None:
@@ -90,7 +92,7 @@ class FleetCache:
         for robot in robots:
             if self._stop.is_set():
                 return
-            idx = zenoh_ask(self._session, f"l3d/{robot}/library/index")
+            idx = zenoh_ask(self._session, Keys(robot).library_index)
             if not idx or not idx.get("ok"):
                 continue
             with self._lock:
@@ -102,7 +104,7 @@ class FleetCache:
                     if old is not None and old.get("version") == entry.get("version"):
                         fresh[f"{kind}s"][entry["name"]] = old
                         continue
-                    doc = zenoh_ask(self._session, f"l3d/{robot}/library/{kind}/{entry['name']}")
+                    doc = zenoh_ask(self._session, Keys(robot).library_doc(kind, entry['name']))
                     if doc and doc.get("ok"):
                         fresh[f"{kind}s"][entry["name"]] = doc
             with self._lock:
@@ -137,7 +139,8 @@ class FleetQueryables:
 
     def __init__(self, session: zenoh.Session, robot: str, ask: Callable[[dict], Any], *, library=None,
                  scenario: str | None = None, feedback: Callable[..., None] | None = None) -> None:
-        self.prefix = f"l3d/{robot}"
+        self.keys = Keys(robot)
+        self.prefix = self.keys.prefix
         self.robot = robot
         self._session = session
         self._ask = ask
@@ -152,8 +155,8 @@ class FleetQueryables:
         self._memo: dict[str, tuple[tuple, dict]] = {}  # path -> (library signature, answer)
         # `library/*/**` leaves the bare `library` key (the page's list/rename query) to its own queryable
         self._queryables = [
-            session.declare_queryable(f"{self.prefix}/library/*/**", self._on_library, complete=True),
-            session.declare_queryable(f"{self.prefix}/status", self._on_status, complete=True)]
+            session.declare_queryable(self.keys.library_docs, self._on_library, complete=True),
+            session.declare_queryable(self.keys.status, self._on_status, complete=True)]
 
     # -- fleet offers ------------------------------------------------------------------------------
     def offer_fleet(self, on: bool) -> None:
@@ -173,7 +176,7 @@ class FleetQueryables:
 
     def fetch(self, robot: str, kind: str, name: str, timeout: float = QUERY_TIMEOUT) -> dict | None:
         """One document from another robot (blocking: call it off the main thread and off Zenoh's)."""
-        return zenoh_ask(self._session, f"l3d/{robot}/library/{kind}/{name}", timeout)
+        return zenoh_ask(self._session, Keys(robot).library_doc(kind, name), timeout)
 
     # -- serving ---------------------------------------------------------------------------------
     def _reply_with(self, query: zenoh.Query, key: str, reply: dict) -> None:
@@ -199,7 +202,7 @@ class FleetQueryables:
         key = str(query.key_expr)
         path = key.removeprefix(f"{self.prefix}/library/")
         if any(c in path for c in "*$"):
-            self._reply_with(query, f"{self.prefix}/library/index",
+            self._reply_with(query, self.keys.library_index,
                              {"ok": False, "error": f"{key!r}: ask one concrete key: {self.prefix}/library/index,"
                                                     f" .../library/task/<name> or .../library/subtask/<name>"})
             return
