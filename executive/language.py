@@ -40,6 +40,11 @@ VERB_SYNONYMS: dict[str, str] = {
 #: words a person may put before a name; dropped when the name is not found with them
 ARTICLES = ("the", "a", "an", "your", "that", "this")
 
+#: words that stand for the thing named last (`pick up cup 1`, then `put it on the table`)
+PRONOUNS = ("it", "them", "this one", "that one")
+#: verbs whose object is a fixture they work (so "it" is the fixture named last)
+FIXTURE_VERBS = ("turn on", "turn off", "open", "close")
+
 #: relation words `put` takes → canonical relation (longest first when splitting)
 RELATION_SYNONYMS: dict[str, str] = {
     "on": "on", "onto": "on", "on to": "on", "on top of": "on", "upon": "on",
@@ -230,6 +235,8 @@ _PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay),?\s+|,?\s+please$")
 #: phrasal orders → the canonical order (pattern on tidied text, replacement)
 _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
     (r"^pick (?!up\b)(.+?) up\b(.*)$", r"pick up \1\2"),  # pick the cup up (with …)
+    (r"^put back (.+)$", r"put \1"),  # put back the oil on the shelf
+    (r"^put (.+?) back( (?:on|onto|in|into|inside|on top of|down)\b.*)?$", r"put \1\2"),  # put the oil back on …
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
     (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
@@ -252,8 +259,16 @@ def _bare(name: str) -> str:
     return " ".join(words)
 
 
-def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
-    """Read one instruction. Raises LanguageError with what was wrong and what would be valid."""
+def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
+          it_fixture: str | None = None, holding: tuple[str, ...] = ()) -> Instruction:
+    """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
+
+    A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
+    that): `it` (anything: "move to the stove", "turn it on"); in a slot for a movable object,
+    `it_object`, the movable object named last ("pick up the pan", "move to the stove", "put it on
+    the stove"), else what the robot holds if that is one object (`holding`); for a verb that works a
+    fixture (turn on/off, open, close), `it_fixture`, the fixture named last ("put the pan on the
+    stove", "turn it on"). With none of them a pronoun is refused, asking for the name."""
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
@@ -268,6 +283,15 @@ def parse(text: str, lexicon: Lexicon | None = None) -> Instruction:
         if not name:
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
         pool = lex.objects if movable else lex.names
+        if name.lower() in PRONOUNS and name.lower() not in lex.lower_names():
+            if movable:
+                meant = it_object or (holding[0] if len(holding) == 1 else None)
+            else:
+                meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
+            if meant is None:
+                raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
+                                    f" none was named yet; say which {role}: e.g. {_example(verb)}")
+            name = meant
         if pool and name.lower() not in lex.lower_names(movable):
             name = _bare(name)  # the scenario's own name wins over dropping an article
         elif not pool:

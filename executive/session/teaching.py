@@ -106,6 +106,10 @@ class TeachingSession:
         self.matcher = None  # a decision.SubtaskMatcher over known subtasks, if the caller gives one
         self.library_policy = None  # a policy that can run those subtasks (see learning.subtask_library)
         self.finished = False
+        #: the thing, and the movable object, the instructor named last: what "it" means next ("pick it up")
+        self.it: str | None = None
+        self.it_object: str | None = None
+        self.it_fixture: str | None = None
 
     # -- lifecycle ------------------------------------------------------------------------------
     def start(self) -> str | None:
@@ -168,7 +172,9 @@ class TeachingSession:
         if CALL_RE.match(text.strip()):
             return self.select(text.strip(), _counted=True)
         try:
-            instruction = parse(text, self.world.scenario.lexicon())
+            instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
+                                it_fixture=self.it_fixture,
+                                holding=tuple(h.obj for h in self.world.held.values()))
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -186,6 +192,14 @@ class TeachingSession:
         if reasons:
             return self._refuse(instruction.text, reasons[0], before, started, chosen_by, parent)
         self._current = _Running(instruction, before, started, sim0, None, chosen_by, parent)
+        named = instruction.obj or instruction.ref
+        if named is not None:
+            self.it = named
+        if instruction.obj in self.world.objects:
+            self.it_object = instruction.obj
+        fixture = next((n for n in (instruction.ref, instruction.obj) if n in self.world.fixtures), None)
+        if fixture is not None:
+            self.it_fixture = fixture
         self.runner.submit(instruction)  # the next tick plans the motion and starts it
         return CommandResult(instruction.text, "running", None, None, instruction)
 
