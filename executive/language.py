@@ -28,6 +28,8 @@ from executive.vocabulary import CALL_RE, GRIPPERS, VERBS, Instruction, SubtaskC
 VERB_SYNONYMS: dict[str, str] = {
     "go to": "move to", "goto": "move to", "move": "move to", "drive to": "move to", "walk to": "move to",
     "navigate to": "move to", "head to": "move to", "approach": "move to", "move over to": "move to",
+    "go back to": "move to", "return to": "move to", "come back to": "move to", "get back to": "move to",
+    "move back to": "move to", "head back to": "move to", "drive back to": "move to", "walk over to": "move to",
     "pickup": "pick up", "grab": "pick up", "grasp": "pick up", "take": "pick up", "get": "pick up",
     "lift": "pick up", "take hold of": "pick up",
     "place": "put", "drop": "put", "set": "put", "lay": "put",
@@ -145,6 +147,15 @@ class Lexicon:
             f"{', '.join(sorted(pool))}", closest)
 
 
+    def kind_of(self, word: str, movable: bool = False) -> tuple[str, ...]:
+        """The names a word could mean by their first or last words ("plate" → plate 1 … plate 6,
+        "disk" → every disk); empty when it names nothing."""
+        low = " ".join(word.lower().split())
+        if not low:
+            return ()
+        names = self.lower_names(movable)
+        return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
+
     def _everyday(self, name: str) -> str:
         """What a newcomer calls a thing, in the world's spelling: an everyday word ("fridge") or the last
         words of exactly one name ("table" when the world has one table, "dining table"). Ambiguous or
@@ -260,7 +271,8 @@ def _bare(name: str) -> str:
 
 
 def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
-          it_fixture: str | None = None, holding: tuple[str, ...] = ()) -> Instruction:
+          it_fixture: str | None = None, holding: tuple[str, ...] = (),
+          focus: tuple[tuple[str, ...], ...] = ()) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -268,7 +280,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     `it_object`, the movable object named last ("pick up the pan", "move to the stove", "put it on
     the stove"), else what the robot holds if that is one object (`holding`); for a verb that works a
     fixture (turn on/off, open, close), `it_fixture`, the fixture named last ("put the pan on the
-    stove", "turn it on"). With none of them a pronoun is refused, asking for the name."""
+    stove", "turn it on"). With none of them a pronoun is refused, asking for the name.
+
+    `focus`: tiers of names in the instructor's attention, nearest first (what the robot holds, what
+    was named last, what lies in reach). A word that names several things ("the plate" with six
+    plates) means the one of them in the first tier that holds exactly one; otherwise it is refused,
+    listing them."""
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
@@ -296,6 +313,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = _bare(name)  # the scenario's own name wins over dropping an article
         elif not pool:
             name = _bare(name)
+        if focus and pool and name.lower() not in lex.lower_names(movable):
+            meant = _in_focus(lex.kind_of(name, movable), focus)
+            if meant is not None:
+                return meant
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":
@@ -346,6 +367,19 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         return Instruction(verb, obj(rest, "object"))
     # a verb a domain added (its skill binds at most an object): `VERB` or `VERB OBJECT`
     return Instruction(verb, obj(rest, "object")) if rest else Instruction(verb)
+
+
+def _in_focus(candidates: tuple[str, ...], focus: tuple[tuple[str, ...], ...]) -> str | None:
+    """The one candidate in the nearest focus tier that holds exactly one of them, else None."""
+    if len(candidates) < 2:
+        return None
+    for tier in focus:
+        hits = [n for n in candidates if n in tier]
+        if len(hits) == 1:
+            return hits[0]
+        if hits:
+            return None  # two of them in the same tier: only the instructor knows which
+    return None
 
 
 def _split_relation(rest: str, relations: tuple[str, ...]) -> tuple[str, str, str] | None:

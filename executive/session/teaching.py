@@ -171,10 +171,10 @@ class TeachingSession:
         started, sim0 = time.time(), self.world.sim_time
         if CALL_RE.match(text.strip()):
             return self.select(text.strip(), _counted=True)
+        held = tuple(h.obj for h in self.world.held.values())
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
-                                it_fixture=self.it_fixture,
-                                holding=tuple(h.obj for h in self.world.held.values()))
+                                it_fixture=self.it_fixture, holding=held, focus=self._focus(held))
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -185,6 +185,13 @@ class TeachingSession:
         if reason:
             return self._refuse(instruction.text, reason, before, started)
         return self._start(instruction, before, started, sim0)
+
+    def _focus(self, held: tuple[str, ...]) -> tuple[tuple[str, ...], ...]:
+        """What "the plate" can mean when there are six (language.parse's focus), nearest first: what
+        the robot holds, the things named last, what lies in the arms' reach from where it stands."""
+        named = tuple(n for n in (self.it_object, self.it, self.it_fixture) if n is not None)
+        reach = tuple(n for n in self.world.objects if n not in held and self.world.in_reach(n))
+        return held, named, reach
 
     def _start(self, instruction: Instruction, before, started: float, sim0: float, chosen_by: str = "instructor",
                parent: str | None = None) -> CommandResult:

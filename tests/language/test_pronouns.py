@@ -67,3 +67,47 @@ def test_a_demonstration_taught_with_pronouns_records_the_names():
             assert [r.status for r in results] == ["success"] * 4, [(r.text, r.reason) for r in results]
             records.append([r.text for r in results])
     assert records[0] == records[1] == named
+
+
+@settings(max_examples=200, deadline=None)
+@given(world_names(), st.data())
+def test_a_word_for_several_things_means_the_one_in_focus(names, data):
+    """"pick up the plate" with six plates: the plate the robot holds, else the one named last, else the
+    one in reach — only when exactly one of them is there; two in the same tier stay ambiguous."""
+    scenario, obj, _fixture = names
+    lex = scenario.lexicon()
+    words = obj.split(" ")
+    kinds = {w for w in (words[0], words[-1]) if len(lex.kind_of(w, movable=True)) > 1}
+    if not kinds:
+        return
+    word = data.draw(st.sampled_from(sorted(kinds)))
+    same = lex.kind_of(word, movable=True)
+    other = data.draw(st.sampled_from([n for n in same if n != obj]))
+    verb = "pick up" if "pick up" in scenario.verbs else None
+    if verb is None:
+        return
+    for focus in [((obj,), ()), ((), (obj,)), ((), (), (obj,)), ((), (obj, "nothing"), (other,))]:
+        assert parse(f"{verb} the {word}", lex, focus=focus).obj == obj, focus
+    with pytest.raises(LanguageError):
+        parse(f"{verb} the {word}", lex, focus=((obj, other),))
+    with pytest.raises(LanguageError):
+        parse(f"{verb} the {word}", lex)
+
+
+@pytest.mark.parametrize("text", ["go back to the left peg", "return to left peg", "come back to the left peg"])
+def test_going_back_is_moving(text):
+    assert parse(text, WORLDS["hanoi"].lexicon()).text == "move to left peg"
+
+
+def test_a_table_setting_taught_with_the_words_people_use():
+    """A newcomer's sequence: six plates, and nobody says 'plate 1' twice."""
+    spoken = ["go to plate 1", "pick up the plate", "walk to placemat 2", "place the plate on the placemat",
+              "go back to bowl 1", "pick it up", "move to placemat 2", "put the bowl on the plate"]
+    with World(load_scenario("table_setting")) as world:
+        s = TeachingSession(world, None, task="table_setting", instructor="t", scenario="table_setting")
+        s.start()
+        results = [s.command(t) for t in spoken]
+        assert [r.status for r in results] == ["success"] * len(spoken), [(r.text, r.reason) for r in results]
+        assert [r.text for r in results] == [
+            "move to plate 1", "pick up plate 1", "move to placemat 2", "put plate 1 on placemat 2",
+            "move to bowl 1", "pick up bowl 1", "move to placemat 2", "put bowl 1 on plate 1"]
