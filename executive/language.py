@@ -17,6 +17,7 @@ what gets recorded and echoed, and parsing a canonical text gives it back unchan
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
 import functools
 import re
 from dataclasses import dataclass, field
@@ -272,7 +273,7 @@ def _bare(name: str) -> str:
 
 def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
           it_fixture: str | None = None, holding: tuple[str, ...] = (),
-          focus: tuple[tuple[str, ...], ...] = ()) -> Instruction:
+          focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = ()) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -283,7 +284,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     stove", "turn it on"). With none of them a pronoun is refused, asking for the name.
 
     `focus`: tiers of names in the instructor's attention, nearest first (what the robot holds, what
-    was named last, what lies in reach). A word that names several things ("the plate" with six
+    was named last, what lies in reach), or a function giving them, called only for such a word (reach
+    reads the world: not on every instruction's critical path). A word that names several things ("the plate" with six
     plates) means the one of them in the first tier that holds exactly one; otherwise it is refused,
     listing them."""
     if not isinstance(text, str) or not text.strip():
@@ -314,9 +316,11 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         elif not pool:
             name = _bare(name)
         if focus and pool and name.lower() not in lex.lower_names(movable):
-            meant = _in_focus(lex.kind_of(name, movable), focus)
-            if meant is not None:
-                return meant
+            candidates = lex.kind_of(name, movable)
+            if len(candidates) > 1:
+                meant = _in_focus(candidates, focus() if callable(focus) else focus)
+                if meant is not None:
+                    return meant
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":

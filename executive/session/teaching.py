@@ -174,7 +174,7 @@ class TeachingSession:
         held = tuple(h.obj for h in self.world.held.values())
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
-                                it_fixture=self.it_fixture, holding=held, focus=self._focus(held))
+                                it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held))
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
