@@ -440,6 +440,7 @@ function showFrame(buf) {
   const url = URL.createObjectURL(blob);
   const img = $("camera");
   img.onload = () => {
+    $("camera-wait").hidden = true;
     page.frames.push({ age: Date.now() / 1000 - taken, at: performance.now() });
     if (page.frames.length > 1000) page.frames.shift();
     if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
