@@ -45,6 +45,10 @@ ARTICLES = ("the", "a", "an", "your", "that", "this")
 
 #: words that stand for the thing named last (`pick up cup 1`, then `put it on the table`)
 PRONOUNS = ("it", "them", "this one", "that one")
+#: size words → which end of a kind's sizes they pick ("the small disk" of three: the smallest)
+SIZE_WORDS = {"small": "min", "smallest": "min", "smaller": "min", "little": "min", "tiny": "min",
+              "big": "max", "biggest": "max", "bigger": "max", "large": "max", "largest": "max", "larger": "max",
+              "middle": "mid", "medium": "mid", "mid-sized": "mid", "medium-sized": "mid", "middle-sized": "mid"}
 #: verbs whose object is a fixture they work (so "it" is the fixture named last)
 FIXTURE_VERBS = ("turn on", "turn off", "open", "close")
 
@@ -99,6 +103,8 @@ class Lexicon:
     fixtures: frozenset[str] = field(default_factory=frozenset)
     verbs: tuple[str, ...] = VERBS
     subtasks: frozenset[str] = field(default_factory=frozenset)
+    #: (movable object, its volume in m³): what "the small disk" and "the largest bowl" go by
+    sizes: frozenset[tuple[str, float]] = field(default_factory=frozenset)
 
     # Derived tables, made once per lexicon (cached_property writes the frozen instance's __dict__):
     # every instruction on the command's critical path looks names up here (measured: parse took
@@ -156,6 +162,22 @@ class Lexicon:
             return ()
         names = self.lower_names(movable)
         return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
+
+    def by_size(self, word: str) -> str | None:
+        """The object "the smallest disk", "the big bowl", "the middle disk" names: the one of the kind
+        with the extreme (or, of exactly three, the middle) size; None when the words say no such thing
+        or sizes tie."""
+        adjective, _, kind = " ".join(word.lower().split()).partition(" ")
+        order = SIZE_WORDS.get(adjective)
+        if order is None or not kind:
+            return None
+        sizes = dict(self.sizes)
+        ranked = sorted((sizes[n], n) for n in self.kind_of(kind, movable=True) if n in sizes)
+        if len(ranked) < 2 or len({v for v, _ in ranked}) != len(ranked):
+            return None
+        if order == "mid":
+            return ranked[1][1] if len(ranked) == 3 else None
+        return ranked[0][1] if order == "min" else ranked[-1][1]
 
     def _everyday(self, name: str) -> str:
         """What a newcomer calls a thing, in the world's spelling: an everyday word ("fridge") or the last
@@ -315,6 +337,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = _bare(name)  # the scenario's own name wins over dropping an article
         elif not pool:
             name = _bare(name)
+        if pool and name.lower() not in lex.lower_names(movable) and (sized := lex.by_size(name)) is not None:
+            return sized
         if focus and pool and name.lower() not in lex.lower_names(movable):
             candidates = lex.kind_of(name, movable)
             if len(candidates) > 1:

@@ -392,7 +392,8 @@ class Scenario(_Strict):
         if lex is None:
             verbs = tuple(v for v in VERBS if v in self.verbs) + tuple(v for v in self.verbs if v not in VERBS)
             lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
-                          verbs=verbs, subtasks=frozenset(subtasks))
+                          verbs=verbs, subtasks=frozenset(subtasks),
+                          sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects))
             if len(cache) < 64:  # subtask sets grow with the library; a few are live at once
                 cache[subtasks] = lex
         return lex

@@ -111,3 +111,41 @@ def test_a_table_setting_taught_with_the_words_people_use():
         assert [r.text for r in results] == [
             "move to plate 1", "pick up plate 1", "move to placemat 2", "put plate 1 on placemat 2",
             "move to bowl 1", "pick up bowl 1", "move to placemat 2", "put bowl 1 on plate 1"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(world_names(), st.sampled_from(sorted(("small", "smallest", "little", "big", "largest", "middle", "medium"))))
+def test_size_words_pick_the_extreme_or_middle_of_a_kind(names, adjective):
+    """"pick up the small disk" (three disks of three sizes): the smallest; ties and kinds of one say nothing."""
+    scenario, obj, _fixture = names
+    if "pick up" not in scenario.verbs:
+        return
+    lex = scenario.lexicon()
+    sizes = {o.name: o.size[0] * o.size[1] * o.size[2] for o in scenario.objects}
+    for word in {obj.split(" ")[0], obj.split(" ")[-1]}:
+        kind = sorted(lex.kind_of(word, movable=True), key=lambda n: sizes[n])
+        distinct = len(kind) >= 2 and len({sizes[n] for n in kind}) == len(kind)
+        order = {"small": 0, "smallest": 0, "little": 0, "big": -1, "largest": -1, "middle": 1, "medium": 1}[adjective]
+        if distinct and (order != 1 or len(kind) == 3):
+            assert parse(f"pick up the {adjective} {word}", lex).obj == kind[order]
+        elif f"{adjective} {word}" not in {n.lower() for n in lex.names}:
+            with pytest.raises(LanguageError):
+                parse(f"pick up the {adjective} {word}", lex)
+
+
+def test_hanoi_in_a_newcomers_words():
+    spoken = ["Please go to the left peg.", "pick up the small disk", "go to the right peg", "place it on the right peg",
+              "go back to the left peg", "grab the middle disk", "move to the middle peg", "put it down on the middle peg"]
+    with World(load_scenario("hanoi")) as world:
+        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
+        s.start()
+        results = [s.command(t) for t in spoken]
+        assert [r.status for r in results] == ["success"] * len(spoken), [(r.text, r.reason) for r in results]
+        assert [r.text for r in results][1::2] == ["pick up blue disk", "put blue disk on right peg",
+                                                 "pick up green disk", "put green disk on middle peg"]
+        s.command("move to red disk")
+        refused = s.command("put it on top of the blue disk")  # nothing held yet: refused, but not with a stack hint
+        assert refused.status == "refused"
+        s.command("pick up red disk")
+        on_disk = s.command("put red disk on top of the blue disk")
+        assert on_disk.status == "refused" and "'put red disk on right peg'" in on_disk.reason, on_disk.reason
