@@ -5,6 +5,7 @@ gets its own reply, and a caller that gives up leaves nothing behind in the even
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import re
 
 import pytest
@@ -18,12 +19,17 @@ from link_daemon import free_endpoint
 
 
 def run(coro, errors: list | None = None):
-    """Run `coro` in a fresh event loop; exceptions the loop saw (a callback that failed) go to `errors`."""
+    """Run `coro` in a fresh event loop; exceptions the loop saw (a callback that failed) go to `errors`.
+
+    The loop runs in a thread of its own: a test in the same process before this one (Playwright's sync
+    API, the page tests) may have left an event loop running in the main thread, where asyncio.run()
+    refuses to start (found by the clean-clone CI run)."""
     async def main():
         if errors is not None:
             asyncio.get_running_loop().set_exception_handler(lambda _loop, ctx: errors.append(ctx))
         return await coro
-    return asyncio.run(main())
+    with concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="test-loop") as pool:
+        return pool.submit(asyncio.run, main()).result()
 
 
 def same_shape(a: dict, b: dict) -> None:
