@@ -38,6 +38,15 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def health(url: str) -> dict | None:
+    """The page server's `/health` at `url`, or None when nothing answers there."""
+    try:
+        with urllib.request.urlopen(url + "health", timeout=2) as r:
+            return json.loads(r.read())
+    except OSError:
+        return None
+
+
 class PageServer:
     """`executive gui --connect EP` as a process; `url` once `/health` says the daemon is seen."""
 

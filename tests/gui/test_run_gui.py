@@ -4,27 +4,17 @@ handling away (multiprocessing's resource tracker unblocks SIGTERM in the thread
 
 from __future__ import annotations
 
-import json
 import signal
 import subprocess
 import sys
 import time
-import urllib.request
 
 import pytest
 
 from daemon_helpers import free_endpoint
-from gui_helpers import free_port, new_page
+from gui_helpers import free_port, health, new_page
 
 pytestmark = [pytest.mark.browser, pytest.mark.daemon, pytest.mark.slow]
-
-
-def _health(url: str) -> dict | None:
-    try:
-        with urllib.request.urlopen(url + "health", timeout=2) as r:
-            return json.loads(r.read())
-    except OSError:
-        return None
 
 
 def test_run_gui_serves_the_page_and_stops_cleanly(tmp_path, browser):
@@ -35,7 +25,7 @@ def test_run_gui_serves_the_page_and_stops_cleanly(tmp_path, browser):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60
-        while not ((h := _health(url)) and h["alive"] and h["frame"]):
+        while not ((h := health(url)) and h["alive"] and h["frame"]):
             assert proc.poll() is None, proc.communicate()[1]
             assert time.monotonic() < deadline, f"the page never saw the daemon and a frame: {h}"
             time.sleep(0.2)
@@ -51,4 +41,4 @@ def test_run_gui_serves_the_page_and_stops_cleanly(tmp_path, browser):
             proc.communicate()
     assert proc.returncode == 0, err
     assert "the teaching page is at" in err and "stopped cleanly" in err
-    assert _health(url) is None  # the page's server went with the daemon
+    assert health(url) is None  # the page's server went with the daemon

@@ -4,28 +4,18 @@ server started by `run --gui` stops by itself once the daemon that started it is
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess
 import sys
 import time
-import urllib.request
 
 import pytest
 
 from daemon_helpers import free_endpoint
-from gui_helpers import free_port
+from gui_helpers import free_port, health
 
 pytestmark = [pytest.mark.daemon, pytest.mark.slow]
-
-
-def _health(url: str) -> dict | None:
-    try:
-        with urllib.request.urlopen(url + "health", timeout=2) as r:
-            return json.loads(r.read())
-    except OSError:
-        return None
 
 
 def test_page_server_goes_when_its_daemon_is_killed(tmp_path):
@@ -38,7 +28,7 @@ def test_page_server_goes_when_its_daemon_is_killed(tmp_path):
     children: list[int] = []
     try:
         deadline = time.monotonic() + 60
-        while not ((h := _health(url)) and h["alive"]):
+        while not ((h := health(url)) and h["alive"]):
             assert proc.poll() is None, (tmp_path / "stderr.txt").read_text()
             assert time.monotonic() < deadline, f"the page never saw the daemon: {h}"
             time.sleep(0.2)
@@ -47,7 +37,7 @@ def test_page_server_goes_when_its_daemon_is_killed(tmp_path):
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
         deadline = time.monotonic() + 20
-        while (h := _health(url)) is not None:
+        while (h := health(url)) is not None:
             assert time.monotonic() < deadline, f"the page server outlived its SIGKILLed daemon by 20 s: {h}"
             time.sleep(0.2)
     finally:

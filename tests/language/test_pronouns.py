@@ -4,6 +4,8 @@ records the named instruction, so a demonstration taught with pronouns equals on
 
 from __future__ import annotations
 
+import contextlib
+
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -13,6 +15,17 @@ from executive.scenario import load_scenario, scenario_names
 from executive.session.teaching import TeachingSession
 
 WORLDS = {name: load_scenario(name) for name in scenario_names()}
+
+
+@contextlib.contextmanager
+def taught(scenario: str, spoken: list[str]):
+    """A teaching session on a fresh world that has taken `spoken`, every one succeeding: (session, results)."""
+    with World(load_scenario(scenario)) as world:
+        session = TeachingSession(world, None, task=scenario, instructor="t", scenario=scenario)
+        session.start()
+        results = [session.command(t) for t in spoken]
+        assert [r.status for r in results] == ["success"] * len(spoken), [(r.text, r.reason) for r in results]
+        yield session, results
 
 
 @st.composite
@@ -60,11 +73,7 @@ def test_a_demonstration_taught_with_pronouns_records_the_names():
     spoken = ["Go to the blue disk.", "pick it up", "move to the right peg", "put it on it"]
     records = []
     for script in (named, spoken):
-        with World(load_scenario("hanoi")) as world:
-            s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-            s.start()
-            results = [s.command(t) for t in script]
-            assert [r.status for r in results] == ["success"] * 4, [(r.text, r.reason) for r in results]
+        with taught("hanoi", script) as (_session, results):
             records.append([r.text for r in results])
     assert records[0] == records[1] == named
 
@@ -103,11 +112,7 @@ def test_a_table_setting_taught_with_the_words_people_use():
     """A newcomer's sequence: six plates, and nobody says 'plate 1' twice."""
     spoken = ["go to plate 1", "pick up the plate", "walk to placemat 2", "place the plate on the placemat",
               "go back to bowl 1", "pick it up", "move to placemat 2", "put the bowl on the plate"]
-    with World(load_scenario("table_setting")) as world:
-        s = TeachingSession(world, None, task="table_setting", instructor="t", scenario="table_setting")
-        s.start()
-        results = [s.command(t) for t in spoken]
-        assert [r.status for r in results] == ["success"] * len(spoken), [(r.text, r.reason) for r in results]
+    with taught("table_setting", spoken) as (_session, results):
         assert [r.text for r in results] == [
             "move to plate 1", "pick up plate 1", "move to placemat 2", "put plate 1 on placemat 2",
             "move to bowl 1", "pick up bowl 1", "move to placemat 2", "put bowl 1 on plate 1"]
@@ -136,11 +141,7 @@ def test_size_words_pick_the_extreme_or_middle_of_a_kind(names, adjective):
 def test_hanoi_in_a_newcomers_words():
     spoken = ["Please go to the left peg.", "pick up the small disk", "go to the right peg", "place it on the right peg",
               "go back to the left peg", "grab the middle disk", "move to the middle peg", "put it down on the middle peg"]
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
-        results = [s.command(t) for t in spoken]
-        assert [r.status for r in results] == ["success"] * len(spoken), [(r.text, r.reason) for r in results]
+    with taught("hanoi", spoken) as (s, results):
         assert [r.text for r in results][1::2] == ["pick up blue disk", "put blue disk on right peg",
                                                  "pick up green disk", "put green disk on middle peg"]
         s.command("move to red disk")
