@@ -339,12 +339,16 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = _bare(name)
         if pool and name.lower() not in lex.lower_names(movable) and (sized := lex.by_size(name)) is not None:
             return sized
-        if focus and pool and name.lower() not in lex.lower_names(movable):
+        if pool and name.lower() not in lex.lower_names(movable):
             candidates = lex.kind_of(name, movable)
             if len(candidates) > 1:
-                meant = _in_focus(candidates, focus() if callable(focus) else focus)
+                meant = _in_focus(candidates, (focus() if callable(focus) else focus) if focus else ())
                 if meant is not None:
                     return meant
+                held = [n for n in candidates if n in holding]
+                why = f" (the robot holds {' and '.join(held)})" if len(held) > 1 else ""
+                raise LanguageError(f"'{name}' could be {', '.join(candidates)}{why}; say which {role}, e.g."
+                                    f" '{candidates[0]}'", list(candidates))
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":

@@ -150,3 +150,11 @@ def test_hanoi_in_a_newcomers_words():
         s.command("pick up red disk")
         on_disk = s.command("put red disk on top of the blue disk")
         assert on_disk.status == "refused" and "'put red disk on right peg'" in on_disk.reason, on_disk.reason
+
+
+def test_a_word_for_several_things_left_open_says_which_they_are():
+    lex = WORLDS["table_setting"].lexicon()
+    with pytest.raises(LanguageError, match=r"'plate' could be plate 1, .*plate 6 \(the robot holds plate 1 and plate 2\);"
+                                            r" say which object"):
+        parse("put the plate on placemat 1", lex, holding=("plate 1", "plate 2"),
+              focus=(("plate 1", "plate 2"), (), ()))
