@@ -17,8 +17,8 @@ what gets recorded and echoed, and parsing a canonical text gives it back unchan
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable
 import functools
+from collections.abc import Callable
 import re
 from dataclasses import dataclass, field
 
@@ -125,6 +125,10 @@ class Lexicon:
     def _fixtures_lower(self) -> frozenset[str]:
         return frozenset(n.lower() for n in self.fixtures)
 
+    @functools.cached_property
+    def _sizes(self) -> dict[str, float]:
+        return dict(self.sizes)
+
     def lower_names(self, movable: bool = False) -> dict[str, str]:
         """Lower-cased name → the scenario's spelling, of the objects (`movable`) or of every name."""
         return self._objects_by_lower if movable else self._by_lower
@@ -171,7 +175,7 @@ class Lexicon:
         order = SIZE_WORDS.get(adjective)
         if order is None or not kind:
             return None
-        sizes = dict(self.sizes)
+        sizes = self._sizes
         ranked = sorted((sizes[n], n) for n in self.kind_of(kind, movable=True) if n in sizes)
         if len(ranked) < 2 or len({v for v, _ in ranked}) != len(ranked):
             return None
@@ -333,22 +337,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
                                     f" none was named yet; say which {role}: e.g. {_example(verb)}")
             name = meant
-        if pool and name.lower() not in lex.lower_names(movable):
+        if not pool or name.lower() not in lex.lower_names(movable):
             name = _bare(name)  # the scenario's own name wins over dropping an article
-        elif not pool:
-            name = _bare(name)
-        if pool and name.lower() not in lex.lower_names(movable) and (sized := lex.by_size(name)) is not None:
-            return sized
         if pool and name.lower() not in lex.lower_names(movable):
-            candidates = lex.kind_of(name, movable)
-            if len(candidates) > 1:
-                meant = _in_focus(candidates, (focus() if callable(focus) else focus) if focus else ())
-                if meant is not None:
-                    return meant
-                held = [n for n in candidates if n in holding]
-                why = f" (the robot holds {' and '.join(held)})" if len(held) > 1 else ""
-                raise LanguageError(f"'{name}' could be {', '.join(candidates)}{why}; say which {role}, e.g."
-                                    f" '{candidates[0]}'", list(candidates))
+            meant = _one_of_a_kind(lex, name, role, movable, focus, holding)
+            if meant is not None:
+                return meant
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":
@@ -399,6 +393,25 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         return Instruction(verb, obj(rest, "object"))
     # a verb a domain added (its skill binds at most an object): `VERB` or `VERB OBJECT`
     return Instruction(verb, obj(rest, "object")) if rest else Instruction(verb)
+
+
+def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...]) -> str | None:
+    """What a word that is no name means when it names a kind: by a size word ("the small disk"), else
+    the one of the kind in focus ("the plate" held); None when it names no kind (the caller's
+    `canonical` then says what is valid). A kind focus does not settle is refused, listing it."""
+    sized = lex.by_size(name)
+    if sized is not None:
+        return sized
+    candidates = lex.kind_of(name, movable)
+    if len(candidates) < 2:
+        return None
+    meant = _in_focus(candidates, (focus() if callable(focus) else focus) if focus else ())
+    if meant is not None:
+        return meant
+    held = [n for n in candidates if n in holding]
+    why = f" (the robot holds {' and '.join(held)})" if len(held) > 1 else ""
+    raise LanguageError(f"'{name}' could be {', '.join(candidates)}{why}; say which {role}, e.g. '{candidates[0]}'",
+                        list(candidates))
 
 
 def _in_focus(candidates: tuple[str, ...], focus: tuple[tuple[str, ...], ...]) -> str | None:

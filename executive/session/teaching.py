@@ -106,7 +106,7 @@ class TeachingSession:
         self.matcher = None  # a decision.SubtaskMatcher over known subtasks, if the caller gives one
         self.library_policy = None  # a policy that can run those subtasks (see learning.subtask_library)
         self.finished = False
-        #: the thing, and the movable object, the instructor named last: what "it" means next ("pick it up")
+        #: the thing, the movable object and the fixture the instructor named last: what "it" means next
         self.it: str | None = None
         self.it_object: str | None = None
         self.it_fixture: str | None = None

@@ -159,12 +159,17 @@ def not_onto_self(b: Bound) -> Verdict:
     return OK
 
 
+def _shut(world: World, fixture: str) -> bool:
+    """Whether `fixture` has a door (the refrigerator) and it is closed, read from its hinge."""
+    door = world.doors.get(fixture)
+    return door is not None and not door.is_open()
+
+
 @predicate
 def ref_door_open(b: Bound) -> Verdict:
     """Putting something in a fixture with a door (the refrigerator) needs the door open: with it shut the
     arm's plan only meets the door, and a person should hear that, not which link touched what."""
-    world = b.world
-    if b.relation == "down" or b.ref is None or b.ref not in world.doors or world.doors[b.ref].is_open():
+    if b.relation == "down" or b.ref is None or not _shut(b.world, b.ref):
         return OK
     return False, f"the {b.ref}'s door is closed; say 'open {b.ref}' first"
 
@@ -172,11 +177,10 @@ def ref_door_open(b: Bound) -> Verdict:
 @predicate
 def support_door_open(b: Bound) -> Verdict:
     """Taking something out of a fixture with a door needs the door open (as for putting it in)."""
-    world = b.world
-    if b.object is None or b.object not in world.objects:
+    if b.object is None or b.object not in b.world.objects:
         return OK
-    support = world.support(b.obj)
-    if support not in world.doors or world.doors[support].is_open():
+    support = b.world.support(b.obj)
+    if not _shut(b.world, support):
         return OK
     return False, f"{b.object} is in the {support}, whose door is closed; say 'open {support}' first"
 
