@@ -322,6 +322,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         raise LanguageError(f"'{text}' is not an instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
+    _one_at_a_time(text, t, lex)
     verb, rest = _split_verb(t, lex.verbs)
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
@@ -393,6 +394,18 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         return Instruction(verb, obj(rest, "object"))
     # a verb a domain added (its skill binds at most an object): `VERB` or `VERB OBJECT`
     return Instruction(verb, obj(rest, "object")) if rest else Instruction(verb)
+
+
+def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
+    """Refuse two instructions in one sentence ("take the disk and put it on the peg"), saying how to
+    send them: each is one step the robot carries out and the instructor sees acknowledged."""
+    joined = [(t.find(n), t.find(n) + len(n)) for n in lex.lower_names() if re.search(r"\b(?:and|then)\b", n) and n in t]
+    for m in re.finditer(r",? (?:and then|and|then) ", t):
+        if any(a <= m.start() and m.end() <= b for a, b in joined):
+            continue  # inside a name ("salt and pepper", were a world to have one)
+        first, second = t[:m.start()], t[m.end():]
+        if any(second == c or second.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))):
+            raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
 
 
 def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...]) -> str | None:

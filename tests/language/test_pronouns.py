@@ -158,3 +158,18 @@ def test_a_word_for_several_things_left_open_says_which_they_are():
                                             r" say which object"):
         parse("put the plate on placemat 1", lex, holding=("plate 1", "plate 2"),
               focus=(("plate 1", "plate 2"), (), ()))
+
+
+@settings(max_examples=100, deadline=None)
+@given(world_names(), st.sampled_from([" and ", " and then ", ", then ", " then "]))
+def test_two_instructions_in_one_sentence_are_refused_saying_how_to_send_them(names, joint):
+    scenario, obj, fixture = names
+    lex = scenario.lexicon()
+    first = f"pick up the {obj}"
+    second = f"put it on the {fixture}" if "put" in scenario.verbs else "done"
+    with pytest.raises(LanguageError, match="send one at a time") as err:
+        parse(first + joint + second, lex, it_object=obj)
+    said = str(err.value).lower()  # the halves are quoted as read (case does not matter to names)
+    assert f"'{first.lower()}'" in said and f"'{second.lower()}'" in said
+    for half in (first, second):  # and each half, sent alone, is an instruction
+        parse(half, lex, it_object=obj)
