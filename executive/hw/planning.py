@@ -297,19 +297,23 @@ def free(world, arm: str, q, allow: Allow = NOTHING) -> str | None:
 
 
 def _search(world, arm: str, a: np.ndarray, b: np.ndarray, allow: Allow) -> list[np.ndarray] | None:
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
-
-    ou.setLogLevel(ou.LOG_NONE)
     _queries[0] += 1
-    # a fresh setup after re-seeding: every RNG the planner makes is drawn from this seed
-    ou.RNG.setSeed(1 + (int(world.seed) * 7919 + int(round(float(np.sum(a) * 1000)))) % 2_000_000_000)
+    seed = 1 + (int(world.seed) * 7919 + int(round(float(np.sum(a) * 1000)))) % 2_000_000_000
     lo, hi = world.robot.joint_limits(arm)
     lo, hi = lo.copy(), hi.copy()
     for i in range(7):
         if not np.isfinite(lo[i]):  # a continuous joint: a turn either way is enough
             lo[i], hi[i] = min(a[i], b[i]) - math.pi, max(a[i], b[i]) + math.pi
+    try:
+        from ompl import base as ob
+        from ompl import geometric as og
+        from ompl import util as ou
+    except ImportError:  # the wheel is optional: the same search, seeded, in numpy
+        return _rrt_connect(world, arm, a, b, allow, lo, hi, seed)
+
+    ou.setLogLevel(ou.LOG_NONE)
+    # a fresh setup after re-seeding: every RNG the planner makes is drawn from this seed
+    ou.RNG.setSeed(seed)
     space = ob.RealVectorStateSpace(7)
     bounds = ob.RealVectorBounds(7)
     for i in range(7):
@@ -344,6 +348,63 @@ def _search(world, arm: str, a: np.ndarray, b: np.ndarray, allow: Allow) -> list
     path = [np.array([sol.getState(k)[i] for i in range(7)]) for k in range(sol.getStateCount())]
     path[0], path[-1] = a, b
     return path
+
+
+def _rrt_connect(world, arm: str, a: np.ndarray, b: np.ndarray, allow: Allow, lo: np.ndarray, hi: np.ndarray,
+                 seed: int, step: float = 0.6) -> list[np.ndarray] | None:
+    """RRT-Connect (Kuffner & LaValle 2000) in the arm's joint box, for a machine without the `ompl` wheel
+    (found: a pick on the table-setting counter crashed with "No module named 'ompl'" in a plain install).
+    Seeded, bounded by PLAN_CHECKS collision checks as the OMPL search is; None when it finds nothing."""
+    rng = np.random.default_rng(seed)
+    checks = [0]
+    t0 = time.process_time()
+
+    def free_segment(p: np.ndarray, q: np.ndarray) -> bool:
+        n = max(1, int(math.ceil(float(np.max(np.abs(q - p))) / CHECK_STEP)))
+        for i in range(1, n + 1):
+            checks[0] += 1
+            _at(world, arm, p + (q - p) * (i / n))
+            if contact(world, allow):
+                return False
+        return True
+
+    trees = (([a], [-1]), ([b], [-1]))
+
+    def extend(tree, target: np.ndarray) -> tuple[str, int]:
+        nodes, parents = tree
+        i = int(np.argmin(np.linalg.norm(np.asarray(nodes) - target, axis=1)))
+        d = target - nodes[i]
+        dist = float(np.linalg.norm(d))
+        new = target if dist <= step else nodes[i] + d * (step / dist)
+        if not free_segment(nodes[i], new):
+            return "trapped", -1
+        nodes.append(new)
+        parents.append(i)
+        return ("reached" if dist <= step else "advanced"), len(nodes) - 1
+
+    def trace(tree, i: int) -> list[np.ndarray]:
+        nodes, parents = tree
+        out = []
+        while i >= 0:
+            out.append(nodes[i])
+            i = parents[i]
+        return out[::-1]
+
+    grow, other, swapped = trees[0], trees[1], False
+    while checks[0] < PLAN_CHECKS and time.process_time() - t0 < PLAN_TIME:
+        status, i = extend(grow, lo + rng.random(len(a)) * (hi - lo))
+        if status != "trapped":
+            target = grow[0][i]
+            status2, j = "advanced", -1
+            while status2 == "advanced":
+                status2, j = extend(other, target)
+            if status2 == "reached":
+                first, second = (trace(grow, i), trace(other, j)) if not swapped else (trace(other, j), trace(grow, i))
+                path = first + second[::-1][1:]
+                path[0], path[-1] = a, b
+                return path
+        grow, other, swapped = other, grow, not swapped
+    return None
 
 
 def shortcut(world, arm: str, path: list[np.ndarray], allow: Allow) -> list[np.ndarray]:

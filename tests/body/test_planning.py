@@ -79,3 +79,21 @@ def test_knob_blocked_refuses_turn_on_before_moving():
             np.testing.assert_allclose(world.robot.arm_q(a), before[a])
         world.set_object_pose("salt", (0.66, 1.55, 0.80), (0, 0, 0, 1))
         assert s.command("turn on stove").status == "success"
+
+
+def test_without_the_ompl_wheel_the_search_still_finds_the_same_free_path_every_time(hanoi, monkeypatch):
+    """A plain `pip install` has no `ompl` (it is not a dependency): the search must not crash with
+    "No module named 'ompl'" (found picking a silverware roll on the table-setting counter)."""
+    import sys
+    monkeypatch.setitem(sys.modules, "ompl", None)  # `import ompl` now raises ImportError
+    arm, start, goal = _blocked_leg(hanoi)
+    path = planning.arm_path(hanoi, arm, start, goal, what="above the left peg")
+    assert len(path) > 2
+    np.testing.assert_allclose(path[0], start)
+    np.testing.assert_allclose(path[-1], goal)
+    for q in planning.densify(path, ARM_SLICE / 4):
+        hanoi.robot.set_arm_q(arm, q)
+        assert planning.contact(hanoi) is None
+    hanoi.robot.set_arm_q(arm, start)
+    again = planning.arm_path(hanoi, arm, start, goal, what="above the left peg")
+    assert len(again) == len(path) and all(np.array_equal(a, b) for a, b in zip(path, again))
