@@ -35,16 +35,18 @@ VERB_SYNONYMS: dict[str, str] = {
     "lift": "pick up", "take hold of": "pick up",
     "place": "put", "drop": "put", "set": "put", "lay": "put",
     "switch on": "turn on", "switch off": "turn off",
-    "mix": "stir", "cut": "chop", "dice": "chop", "slice": "chop",
-    "pour out": "pour", "wait for": "wait",
+    "mix": "stir", "cut": "chop", "dice": "chop", "slice": "chop", "chop up": "chop", "cut up": "chop",
+    "light": "turn on", "shut off": "turn off", "shut": "close", "go over to": "move to", "come to": "move to",
+    "go near": "move to", "move towards": "move to", "go towards": "move to", "let go of": "put",
+    "pour out": "pour", "wait for": "wait", "pour in": "pour",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
 }
 
 #: words a person may put before a name; dropped when the name is not found with them
-ARTICLES = ("the", "a", "an", "your", "that", "this")
+ARTICLES = ("the", "a", "an", "your", "that", "this", "my", "our", "any", "another", "some", "one")
 
 #: words that stand for the thing named last (`pick up cup 1`, then `put it on the table`)
-PRONOUNS = ("it", "them", "this one", "that one")
+PRONOUNS = ("it", "them", "this one", "that one", "everything", "it all", "all of it")
 #: size words → which end of a kind's sizes they pick ("the small disk" of three: the smallest)
 SIZE_WORDS = {"small": "min", "smallest": "min", "smaller": "min", "little": "min", "tiny": "min",
               "big": "max", "biggest": "max", "bigger": "max", "large": "max", "largest": "max", "larger": "max",
@@ -57,14 +59,48 @@ RELATION_SYNONYMS: dict[str, str] = {
     "on": "on", "onto": "on", "on to": "on", "on top of": "on", "upon": "on",
     "in": "in", "into": "in", "inside": "in", "inside of": "in",
     "left of": "left of", "to the left of": "left of", "right of": "right of", "to the right of": "right of",
+    "on the left of": "left of", "on the right of": "right of", "to the left side of": "left of",
+    "to the right side of": "right of", "on the left side of": "left of", "on the right side of": "right of",
+    "left side of": "left of", "right side of": "right of", "at the left of": "left of", "at the right of": "right of",
 }
+#: relation words that name no side; a `put` with one is refused saying which relations there are
+SIDELESS = ("next to", "beside", "besides", "by", "near", "alongside", "close to", "behind", "in front of", "under",
+            "below", "beneath")
 
 #: everyday words for a world's things → the word the scenarios use (applied only when the world has it)
 NAME_SYNONYMS: dict[str, str] = {
     "fridge": "refrigerator", "icebox": "refrigerator", "cooker": "stove", "hob": "stove",
     "saucepan": "sauce pan", "basin": "sink", "worktop": "counter",
     "countertop": "counter", "kitchen counter": "counter", "kitchen table": "dining table",
+    "pot": "sauce pan", "cooking pot": "sauce pan", "frying pan": "sauce pan", "burner": "stove",
+    "cooktop": "stove", "range": "stove", "chopping board": "cutting board", "chicken stock": "chicken broth",
+    "stock": "chicken broth", "parmesan": "parmesan cheese", "parmigiano": "parmesan cheese",
+    "door": "refrigerator", "fridge door": "refrigerator",
 }
+
+#: everyday words for a *kind* of thing a world has several of → the kind's word there ("the fork": the
+#: table-setting world rolls its silverware, so a fork is one of its silverware rolls); only where the
+#: world has the kind and no name of that word
+KIND_SYNONYMS: dict[str, str] = {
+    "fork": "silverware roll", "knife": "silverware roll", "spoon": "silverware roll",
+    "cutlery": "silverware roll", "silverware": "silverware roll", "utensils": "silverware roll",
+    "napkin": "silverware roll", "flatware": "silverware roll", "roll": "silverware roll",
+    "mug": "cup", "glass": "cup", "dish": "plate",
+}
+
+#: what a thing stands in, said around its name ("the oil bottle", "the jar of rice", "the fridge door")
+CONTAINER_WORDS = ("bottle", "jar", "carton", "container", "can", "bag", "box", "packet", "tub", "pack", "door",
+                   "cup", "bowl", "pile")
+
+#: number words a person types for a name's number or an amount
+NUMBER_WORDS = {w: i for i, w in enumerate(
+    "zero one two three four five six seven eight nine ten eleven twelve".split())}
+ORDINALS = {w: i + 1 for i, w in enumerate(
+    "first second third fourth fifth sixth seventh eighth ninth tenth eleventh twelfth".split())}
+#: words before a number that only say "number" ("placemat #2", "plate no. 3", "cup number 4")
+_NUMBER_MARK = re.compile(r"(?:#|no\.? |nr\.? |number )(\d+)\b")
+#: articles that let the robot choose any one of a kind ("grab a cup" with six in reach)
+INDEFINITE = ("a", "an", "any", "another", "one", "some")
 
 #: unit words → canonical unit
 _UNITS = {"tbsp": "tbsp", "tbs": "tbsp", "tbsps": "tbsp", "tablespoon": "tbsp", "tablespoons": "tbsp",
@@ -183,6 +219,41 @@ class Lexicon:
             return ranked[1][1] if len(ranked) == 3 else None
         return ranked[0][1] if order == "min" else ranked[-1][1]
 
+    def spellings(self, name: str) -> tuple[str, ...]:
+        """What a person's words for a thing may be in the world's spelling, most literal first: the words as
+        typed; with its number in digits ("placemat one", "plate1", "placemat #2", "the fourth cup" → "cup 4");
+        in the singular ("the plates"); a kind's everyday word ("fork" → silverware roll); without the
+        container around it ("the oil bottle", "the jar of rice", "the fridge door"). Each is a candidate
+        for a name or a kind; none is checked here."""
+        out: list[str] = []
+
+        def add(text: str) -> None:
+            text = " ".join(text.split())
+            if text and text not in out:
+                out.append(text)
+
+        add(name.lower())
+        for text in list(out):
+            add(_digits(text))
+        for text in list(out):
+            words = text.split(" ")
+            if len(words[-1]) > 3 and words[-1].endswith("s") and not words[-1].endswith("ss"):
+                add(" ".join(words[:-1] + [words[-1][:-2] if words[-1].endswith("es") and
+                                           words[-1][:-2] + "es" == words[-1] and words[-1][-3] in "sxh"
+                                           else words[-1][:-1]]))
+        names = self._by_lower
+        for text in list(out):
+            kind = KIND_SYNONYMS.get(text)
+            if kind is not None and text not in names and self.kind_of(kind):
+                add(kind)
+        for text in list(out):
+            for word in CONTAINER_WORDS:
+                if text.startswith(word + " of "):
+                    add(_bare(text[len(word) + 4:]))
+                elif text.endswith(" " + word):
+                    add(text[: -len(word) - 1])
+        return tuple(out)
+
     def _everyday(self, name: str) -> str:
         """What a newcomer calls a thing, in the world's spelling: an everyday word ("fridge") or the last
         words of exactly one name ("table" when the world has one table, "dining table"). Ambiguous or
@@ -193,7 +264,10 @@ class Lexicon:
         if synonym is not None and synonym in names:
             return names[synonym]
         tail = [n for key, n in names.items() if key.endswith(" " + low)]
-        return tail[0] if len(tail) == 1 else name
+        if len(tail) == 1:
+            return tail[0]
+        head = [n for key, n in names.items() if key.startswith(low + " ")]  # "parmesan", "chicken"
+        return head[0] if len(head) == 1 and not tail else name
 
 
 @functools.lru_cache(maxsize=64)
@@ -237,7 +311,11 @@ def parse_amount(text: str) -> str:
         if int(den) == 0:
             raise LanguageError(f"invalid amount '{text}': zero denominator; valid amounts: {VALID_AMOUNTS_TEXT}")
         return f"{int(num)}/{int(den)} {_UNITS[unit]}"
-    return f"{_num(whole)} {_UNITS[unit]}"
+    return f"{_FRACTIONS.get(_num(whole), _num(whole))} {_UNITS[unit]}"
+
+
+#: decimals a person types for the fractions recipes use: one canonical text per amount
+_FRACTIONS = {"0.5": "1/2", ".5": "1/2", "0.25": "1/4", ".25": "1/4", "0.75": "3/4", ".75": "3/4"}
 
 
 def amount_value(amount: str) -> tuple[float, str] | None:
@@ -278,7 +356,38 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
     (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
+    (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
 ))
+
+
+_UNIT_WORD = r"(?:cups?|tbsps?|tbs|tablespoons?|mins?|minutes?|secs?|seconds?|s)\b"
+#: amounts and durations in words → in numbers (only in pour, add and wait sentences: "a cup" is a cup
+#: to pick up elsewhere)
+_AMOUNT_WORDS: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
+    (r"\b(?:one and a half|an? (?:cup|tbsp|tablespoon) and a half)\b ?(" + _UNIT_WORD + r")?", r"1.5 \1"),
+    (r"\bhalf (?:a |an |of a |of an )?(" + _UNIT_WORD + ")", r"1/2 \1"),
+    (r"\b(?:a|one) half(?: of a| a)? (" + _UNIT_WORD + ")", r"1/2 \1"),
+    (r"\b(?:a |one )?quarter(?: of a| a)? (" + _UNIT_WORD + ")", r"1/4 \1"),
+    (r"\bthree[ -]quarters?(?: of a| a)? (" + _UNIT_WORD + ")", r"3/4 \1"),
+    (r"\b(?:a|an|one) (" + _UNIT_WORD + ")", r"1 \1"),
+    (r"\b(" + "|".join(NUMBER_WORDS) + r") (" + _UNIT_WORD + ")", lambda m: f"{NUMBER_WORDS[m.group(1)]} {m.group(2)}"),
+    (r"\b(\d+) (?:and )?(?:a )?half (" + _UNIT_WORD + ")", lambda m: f"{int(m.group(1))}.5 {m.group(2)}"),
+    (r"\b(\d+(?:\.\d+)?|\d+/\d+) (?:more |extra |additional )(" + _UNIT_WORD + ")", r"\1 \2"),
+))
+#: what a person says to add to a pan ("add two cups of rice to the pan") → a pour
+_ADD = re.compile(r"^add (.+?) (?:to|into|in) (.+)$")
+
+
+def _amounts_in_words(t: str) -> str:
+    """A pour, add or wait sentence with its amount in numbers ("pour two cups of rice", "wait a minute")."""
+    if not re.match(r"^(?:pour|add|wait)\b", t):
+        return t
+    for pattern, replacement in _AMOUNT_WORDS:
+        t = pattern.sub(replacement, t)
+    m = _ADD.match(t)
+    if m:  # add (2 cups of) rice to the pan
+        t = f"pour {m.group(1)} into {m.group(2)}"
+    return t
 
 
 def tidy(text: str) -> str:
@@ -287,6 +396,19 @@ def tidy(text: str) -> str:
     for _ in range(3):
         t = _TRAILING.sub("", _PLEASE.sub("", t)).strip()
     return t
+
+
+def _digits(text: str) -> str:
+    """A name's number in digits: "placemat one", "plate1", "placemat #2", "plate no. 3", "the fourth cup"."""
+    text = _NUMBER_MARK.sub(r"\1", text)
+    text = re.sub(r"\b([a-z]+)(\d+)\b", r"\1 \2", text)  # plate1
+    words = text.split(" ")
+    if len(words) > 1 and words[-1] in NUMBER_WORDS:  # placemat one
+        words[-1] = str(NUMBER_WORDS[words[-1]])
+    elif len(words) > 1 and (words[0] in ORDINALS or re.fullmatch(r"\d+(?:st|nd|rd|th)", words[0])):
+        number = ORDINALS.get(words[0]) or int(re.sub(r"\D", "", words[0]))  # the fourth cup, the 2nd plate
+        words = words[1:] + [str(number)]
+    return " ".join(words)
 
 
 def _bare(name: str) -> str:
@@ -320,6 +442,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     t = tidy(text)
     if not t:
         raise LanguageError(f"'{text}' is not an instruction; an instruction starts with a verb: " + ", ".join(VERBS))
+    t = _amounts_in_words(t)
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
     _one_at_a_time(text, t, lex)
@@ -339,11 +462,16 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                                     f" none was named yet; say which {role}: e.g. {_example(verb)}")
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
+            indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
             name = _bare(name)  # the scenario's own name wins over dropping an article
-        if pool and name.lower() not in lex.lower_names(movable):
-            meant = _one_of_a_kind(lex, name, role, movable, focus, holding)
-            if meant is not None:
-                return meant
+            if pool and name.lower() not in lex.lower_names():
+                for spelled in lex.spellings(name):
+                    if spelled in lex.lower_names() or lex._everyday(spelled) != spelled:
+                        return lex.canonical(spelled, role, movable=movable)
+                    meant = _one_of_a_kind(lex, spelled, role, movable, focus, holding,
+                                           any_one=indefinite, skip_held=verb == "pick up", said=name)
+                    if meant is not None:
+                        return meant
         return lex.canonical(name, role, movable=movable)
 
     if verb == "done":
@@ -369,6 +497,11 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             return Instruction("put", obj(rest if down_first else rest[: -len(" down")], "object", movable=True), "down")
         if m is not None and m[0].endswith(" down"):  # put X down on Y (the seed's `put newspaper down in trash`)
             m = (m[0][: -len(" down")], m[1], m[2])
+        sideless = min(((f" {rest} ".find(f" {w} "), w) for w in SIDELESS if f" {w} " in f" {rest} "), default=None)
+        if sideless is not None and (m is None or sideless[0] - 1 <= len(m[0])):  # "in front of" is no "in"
+            raise LanguageError(
+                f"'{sideless[1]}' does not say which side or on what; say 'left of' or 'right of' (or on, in, down):"
+                f" put X left of Y, put X right of Y, put X on Y, put X in Y, put X down; got '{text}'")
         if m is None:
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
@@ -385,6 +518,9 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 for name in sorted(lex.names, key=len, reverse=True):
                     if m2.group(2).startswith(name.lower() + " "):
                         parse_amount(m2.group(2)[len(name) + 1:])
+            if m2:  # no amount said: all of it ("pour the mushrooms into the pan"), as the canonical text shows
+                return Instruction("pour", obj(m2.group(1), "source", movable=True), "into", obj(m2.group(2), "target"),
+                                   "all")
             raise LanguageError(f"'pour' needs: pour X into Y AMOUNT with AMOUNT {VALID_AMOUNTS_TEXT}; got '{text}'")
         return Instruction("pour", obj(m.group(1), "source", movable=True), "into",
                            obj(m.group(2), "target"), parse_amount(m.group(3)))
@@ -408,32 +544,40 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
             raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
 
 
-def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...]) -> str | None:
+def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...],
+                   any_one: bool = False, skip_held: bool = False, said: str | None = None) -> str | None:
     """What a word that is no name means when it names a kind: by a size word ("the small disk"), else
     the one of the kind in focus ("the plate" held); None when it names no kind (the caller's
-    `canonical` then says what is valid). A kind focus does not settle is refused, listing it."""
+    `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
+    `any_one` (the instructor said "a cup"): the first of the kind in the nearest tier that has any;
+    `skip_held` (picking up): what the robot already holds is not what it is asked to pick up."""
     sized = lex.by_size(name)
     if sized is not None:
         return sized
     candidates = lex.kind_of(name, movable)
     if len(candidates) < 2:
         return None
-    meant = _in_focus(candidates, (focus() if callable(focus) else focus) if focus else ())
+    tiers = (focus() if callable(focus) else focus) if focus else ()
+    if skip_held:
+        tiers = tuple(tuple(n for n in tier if n not in holding) for tier in tiers)
+    meant = _in_focus(candidates, tiers, any_one)
     if meant is not None:
         return meant
     held = [n for n in candidates if n in holding]
     why = f" (the robot holds {' and '.join(held)})" if len(held) > 1 else ""
-    raise LanguageError(f"'{name}' could be {', '.join(candidates)}{why}; say which {role}, e.g. '{candidates[0]}'",
+    word = f"'{name}'" if said is None or name in said.lower() else f"'{said}' (a {name} here)"
+    raise LanguageError(f"{word} could be {', '.join(candidates)}{why}; say which {role}, e.g. '{candidates[0]}'",
                         list(candidates))
 
 
-def _in_focus(candidates: tuple[str, ...], focus: tuple[tuple[str, ...], ...]) -> str | None:
-    """The one candidate in the nearest focus tier that holds exactly one of them, else None."""
+def _in_focus(candidates: tuple[str, ...], focus: tuple[tuple[str, ...], ...], any_one: bool = False) -> str | None:
+    """The one candidate in the nearest focus tier that holds exactly one of them (any one: the first of
+    the nearest tier holding some), else None."""
     if len(candidates) < 2:
         return None
     for tier in focus:
         hits = [n for n in candidates if n in tier]
-        if len(hits) == 1:
+        if len(hits) == 1 or hits and any_one:
             return hits[0]
         if hits:
             return None  # two of them in the same tier: only the instructor knows which

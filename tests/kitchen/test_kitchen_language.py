@@ -29,7 +29,7 @@ def test_round_trip(scenario_name, risotto, table_setting):
     ("chop mushroms", ["'mushrooms'"]),
     ("stri sauce pan", ["'stir'"]),
     ("pick up stove", ["fixture", "sauce pan"]),
-    ("wait five minutes", ["N min", "N s"]),
+    ("wait a while", ["N min", "N s"]),
     ("open refrigerator", ["not used in this world", "turn off"]),
 ])
 def test_errors_name_what_is_valid(risotto, text, needles):
