@@ -21,11 +21,21 @@ if TYPE_CHECKING:
 
 
 def open_library(args) -> Library:
+    """The library `--library` (or EXECUTIVE_LIBRARY, or the default) names; a directory that cannot be
+    made or opened (a parent that is a file, a read-only or missing mount) is the user's input error
+    (exit 2, naming the directory and why), not an internal error."""
     from executive.memory import Library, default_directory
+    directory = args.library or default_directory()
     try:
-        return Library(args.library or default_directory())
+        return Library(directory)
     except ValueError as exc:
         raise InputError(str(exc)) from exc
+    except OSError as exc:
+        why = exc.strerror or str(exc)
+        raise InputError(f"cannot open the library directory {str(directory)!r}: {why}"
+                         f"{f' ({exc.filename})' if exc.filename and str(exc.filename) != str(directory) else ''};"
+                         " pass --library DIR (or set EXECUTIVE_LIBRARY) to a directory you can write;"
+                         " it is created if missing") from exc
 
 
 @contextlib.contextmanager

@@ -120,13 +120,10 @@ def _picture(args, diagrams: Mapping[str, object], signatures: Mapping[str, str]
     if args.format not in (*FORMATS, "dot"):
         raise InputError(f"--tree prints as dot, svg or png, not {args.format}")
     if args.tree:
-        from executive.memory import Library, default_directory
+        from executive.commands.common import open_library
         from executive.scenario import ScenarioError
         from executive.session.learning import NothingToLearn
-        try:
-            library = Library(args.library or default_directory())
-        except ValueError as exc:
-            raise InputError(str(exc)) from exc
+        library = open_library(args)
         try:
             root, world = run_tree(library, args.task, args.instructor)
         except (NothingToLearn, ScenarioError) as exc:
