@@ -44,10 +44,16 @@ def connect(args, subscribe: bool = True) -> LinkClient:
         config = config_from_args(args, "client")
     except ConfigError as exc:
         raise InputError(str(exc)) from exc
-    try:  # commands go to the instructor's own key (l3d/<robot>/<kind>/<instructor>), as a secure deployment needs
-        client = LinkClient(args.robot, config, subscribe=subscribe, instructor=getattr(args, "instructor", None))
-    except ValueError as exc:
-        raise InputError(f"--instructor: {exc}") from exc
+    from executive.link.keys import check_instructor, check_robot
+    for option, value, check in (("--robot", args.robot, check_robot),
+                                 ("--instructor", getattr(args, "instructor", None), check_instructor)):
+        try:  # each option's own mistake under its own name (both are one key chunk)
+            if value is not None:
+                check(value)
+        except ValueError as exc:
+            raise InputError(f"{option}: {exc}") from exc
+    # commands go to the instructor's own key (l3d/<robot>/<kind>/<instructor>), as a secure deployment needs
+    client = LinkClient(args.robot, config, subscribe=subscribe, instructor=getattr(args, "instructor", None))
     if not client.wait_for_daemon(args.timeout):
         client.close()
         raise InputError(f"no daemon for robot '{args.robot}' answered within {args.timeout} s; start one with"

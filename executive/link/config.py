@@ -25,10 +25,41 @@ class ConfigError(ValueError):
     """A configuration a user gave that cannot work; the message names the option."""
 
 
-def _endpoints(value: str | Sequence[str] | None) -> list[str]:
+#: the IP transports whose locator is HOST:PORT (the ones a newcomer types; others pass to Zenoh as given)
+_IP_PROTOCOLS = ("tcp", "udp", "tls", "quic", "ws")
+_HOST_PORT = re.compile(r"^(?P<host>\[[0-9A-Fa-f:.]+\]|[^\s:/\[\]]+):(?P<port>[0-9]+)$")
+
+
+def check_endpoint(endpoint: str, option: str) -> str:
+    """`endpoint` as Zenoh expects it (PROTOCOL/ADDRESS), else a ConfigError naming it and the valid form.
+
+    Checked here because Zenoh's own refusal names a Rust source file, and two mistakes it accepts make a
+    client wait its whole time-out for a daemon it can never reach: an IP endpoint without a port
+    (`tcp/127.0.0.1`) and one with a port beyond 65535."""
+    example = f"e.g. {option} {DEFAULT_ENDPOINT}"
+    if not isinstance(endpoint, str) or not endpoint.strip():
+        raise ConfigError(f"{option} needs an endpoint PROTOCOL/ADDRESS, {example}; got {endpoint!r}")
+    if endpoint != endpoint.strip() or any(c.isspace() for c in endpoint):
+        raise ConfigError(f"{option} {endpoint!r} contains white space; an endpoint is PROTOCOL/ADDRESS, {example}")
+    protocol, slash, address = endpoint.partition("/")
+    if not slash:
+        hint = f" (did you mean {option} tcp/{endpoint}?)" if _HOST_PORT.match(endpoint) else ""
+        raise ConfigError(f"{option} {endpoint!r} has no protocol; an endpoint is PROTOCOL/ADDRESS, {example}{hint}")
+    if protocol.lower() in _IP_PROTOCOLS:
+        locator = address.split("?", 1)[0].split("#", 1)[0]
+        found = _HOST_PORT.match(locator)
+        if found is None:
+            raise ConfigError(f"{option} {endpoint!r}: a {protocol} endpoint is {protocol}/HOST:PORT, {example}")
+        lowest = 0 if option == "--listen" else 1  # listening on port 0 takes any free port
+        if not lowest <= int(found["port"]) <= 65535:
+            raise ConfigError(f"{option} {endpoint!r}: port {found['port']} is not in {lowest}..65535, {example}")
+    return endpoint
+
+
+def _endpoints(value: str | Sequence[str] | None, option: str = "endpoint") -> list[str]:
     if value is None:
         return []
-    return [value] if isinstance(value, str) else list(value)
+    return [check_endpoint(ep, option) for ep in ([value] if isinstance(value, str) else list(value))]
 
 
 def make_config(role: Role = "client", *, listen: str | Sequence[str] | None = None,
@@ -48,14 +79,14 @@ def make_config(role: Role = "client", *, listen: str | Sequence[str] | None = N
         except Exception as exc:  # zenoh raises its own error type with the JSON5 position
             raise ConfigError(f"--zenoh-config {os.fspath(zenoh_config)!r}: {exc}") from None
     if role == "daemon":
-        connect_eps = _endpoints(connect)
+        connect_eps = _endpoints(connect, "--connect")
         # a daemon that connects to a router needs no port of its own (two of them would fight for 7447)
-        listen_eps = _endpoints(listen) or ([] if connect_eps else [DEFAULT_ENDPOINT])
+        listen_eps = _endpoints(listen, "--listen") or ([] if connect_eps else [DEFAULT_ENDPOINT])
         if connect_eps and not listen_eps and mode == "peer":
             mode = "client"  # measured: a router forwards between its clients and peers, not peer to peer
     else:
-        listen_eps = _endpoints(listen)  # a client needs no open port
-        connect_eps = _endpoints(connect) or [DEFAULT_ENDPOINT]
+        listen_eps = _endpoints(listen, "--listen")  # a client needs no open port
+        connect_eps = _endpoints(connect, "--connect") or [DEFAULT_ENDPOINT]
     cfg = zenoh.Config()
     _insert(cfg, "mode", mode, "--mode")
     _insert(cfg, "listen/endpoints", listen_eps, "--listen")
@@ -80,7 +111,7 @@ def _insert(cfg: zenoh.Config, key: str, value: object, option: str) -> None:
         cfg.insert_json5(key, json.dumps(value))
     except Exception as exc:
         found = re.search(r'msg: "(.*?)"', str(exc))
-        reason = found.group(1) if found else str(exc).split(" at /")[0]
+        reason = (found.group(1) if found else str(exc)).split(" at /")[0]
         raise ConfigError(f"{option} {value!r}: {reason}") from None
 
 
