@@ -43,7 +43,7 @@ def test_command_line_options(tmp_path):
     add_arguments(p, "daemon")
     cfg = config_from_args(p.parse_args(["--listen", "tcp/127.0.0.1:9000"]), "daemon")
     assert json.loads(cfg.get_json("listen/endpoints")) == ["tcp/127.0.0.1:9000"]
-    with pytest.raises(ConfigError, match="--connect.*<protocol>/<address>"):
+    with pytest.raises(ConfigError, match="--connect.*PROTOCOL/ADDRESS.*did you mean --connect tcp/localhost:7447"):
         make_config("client", connect="localhost:7447")
 
 
