@@ -53,7 +53,21 @@ class _Subparsers:
     def add_parser(self, name: str, **kwargs):
         kwargs["help"] = COMMANDS.get(name, kwargs.get("help"))
         kwargs.setdefault("description", kwargs["help"])
-        return self._sub.add_parser(name, **kwargs)
+        parser = self._sub.add_parser(name, **kwargs)
+        add_global_options(parser, after=True)
+        return parser
+
+
+def add_global_options(parser: argparse.ArgumentParser, *, after: bool = False) -> None:
+    """--library and --seed, before the command (`executive --library DIR demonstrate …`) or after it
+    (`executive demonstrate hanoi --script F --library DIR`, as people type them). After the command they
+    default to SUPPRESS, so a value given before it is kept when none is given after."""
+    default = argparse.SUPPRESS if after else None
+    group = parser.add_argument_group("global options (also accepted before the command)") if after else parser
+    group.add_argument("--library", metavar="DIR", default=default if after else os.environ.get("EXECUTIVE_LIBRARY"),
+                       help="task library directory (default: $EXECUTIVE_LIBRARY or the user's data directory)")
+    group.add_argument("--seed", metavar="N", type=int, default=default if after else 0,
+                       help="seed for every random choice (default 0)")
 
 
 def _available(name: str) -> bool:
@@ -64,9 +78,7 @@ def build_parser(command: str | None = None, *, every: bool = False) -> argparse
     """The parser; only `command`'s module is imported (`every`: all of them, e.g. for tests)."""
     parser = argparse.ArgumentParser(prog="executive", description=__doc__.splitlines()[0],
                                      epilog="`executive COMMAND --help` explains a command's options.")
-    parser.add_argument("--library", default=os.environ.get("EXECUTIVE_LIBRARY"),
-                        help="task library directory (default: $EXECUTIVE_LIBRARY or the user's data directory)")
-    parser.add_argument("--seed", type=int, default=0, help="seed for every random choice (default 0)")
+    add_global_options(parser)
     parser.add_argument("-v", "--verbose", dest="trace", action="store_true",
                         help="print the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
