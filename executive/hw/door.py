@@ -161,8 +161,13 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
     """
     fridge = world.doors[name]
     if world.held.get(ARM) is not None:
-        raise mo.Unreachable(f"the {ARM} gripper holds {world.held[ARM].obj}: turning the {name}'s door needs "
-                             f"the {ARM} hand free (put it down first)")
+        held = world.held[ARM].obj
+        other = "left" if ARM == "right" else "right"
+        carry = (f", or carry it in the {other} hand ('pick up {held} with {other} gripper' once it is down)"
+                 if world.held.get(other) is None else "")
+        raise mo.Unreachable(f"the {ARM} gripper holds {held}: the {name}'s door hinges on the {ARM} and is turned"
+                             f" with the {ARM} hand, so it must be free; put {held} down first{carry},"
+                             f" then {'open' if open_ else 'close'} {name}")
     start_angle = fridge.angle()
     goal = OPEN_ANGLE if open_ else 0.0
     start = world.robot.base()

@@ -69,12 +69,34 @@ def pose_clear(world, x: float, y: float, yaw: float, obstacles=None, margin: fl
 
 def clear_behind(world, x: float, y: float, yaw: float) -> tuple[float, float, float] | None:
     """The pose (x, y, yaw), or as little behind it as the floor's clearance needs (up to 16 cm back,
-    where what the station serves is still within the arms' reach); None when none of those is clear."""
-    for back in (0.0, 0.04, 0.08, 0.12, 0.16):
-        px, py = x - back * math.cos(yaw), y - back * math.sin(yaw)
+    where what the station serves is still within the arms' reach), else as little to either side
+    (up to 12 cm along the face: the counter's station beside the refrigerator's open door, found with
+    'open the fridge', then 'move to counter'); None when none of those is clear."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    for back, side in [(b, 0.0) for b in (0.0, 0.04, 0.08, 0.12, 0.16)] +             [(b, d) for d in (0.04, -0.04, 0.08, -0.08, 0.12, -0.12) for b in (0.0, 0.04, 0.08)]:
+        px, py = x - back * c - side * s, y - back * s + side * c
         if pose_clear(world, px, py, yaw):
             return (px, py, yaw)
     return None
+
+
+def in_the_way(world, x: float, y: float, yaw: float) -> list[str]:
+    """What the base would touch standing at (x, y, yaw): fixtures by name, an open door as "the NAME's
+    open door" (what a refusal says, so the instructor knows what to clear)."""
+    half = BASE_COLLISION_SIZE / 2 + MARGIN
+    out = []
+    for fb in world.fixtures.values():
+        if fb.spec.on is not None:
+            continue
+        extra = ARM_MARGIN if fb.spec.size[2] >= TALL else 0.0
+        if _square_hits_box(x, y, yaw, half, (*fb.spec.position, fb.half_x, fb.half_y, extra)):
+            out.append(f"the {fb.spec.name}")
+        if fb.fridge is not None and fb.fridge.angle() > 0.05:
+            lo, hi = p.getAABB(fb.body, fb.fridge.hinge, physicsClientId=world.client)
+            box = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2, ARM_MARGIN)
+            if _square_hits_box(x, y, yaw, half, box):
+                out.append(f"the {fb.spec.name}'s open door (close {fb.spec.name} first)")
+    return out
 
 
 def turn_clear(world, x: float, y: float, obstacles=None) -> bool:

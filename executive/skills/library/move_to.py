@@ -6,7 +6,7 @@ import math
 from collections.abc import Iterator
 
 from executive.hw.motion import Motion, Unreachable, route_motion
-from executive.hw.navigation import clear_behind
+from executive.hw.navigation import clear_behind, in_the_way
 from executive.hw.world import World
 import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
@@ -34,9 +34,14 @@ def empty_motion(world: World) -> Motion:
 
 def clear_station(world: World, name: str) -> tuple[float, float, float]:
     """The station, or as close behind it as the floor allows while `name` stays within reach."""
-    pose = clear_behind(world, *world.station(name))
+    station = world.station(name)
+    pose = clear_behind(world, *station)
     if pose is not None:
         return pose
+    blocking = in_the_way(world, *station)
+    if blocking:
+        raise Unreachable(f"the robot cannot stand in front of {name}: {' and '.join(blocking)} "
+                          f"{'is' if len(blocking) == 1 else 'are'} in the way")
     raise Unreachable(f"the robot cannot stand in front of {name}: it lies too far back for the arms to reach")
 
 

@@ -8,6 +8,7 @@ surface's frame.
 
 from __future__ import annotations
 
+from executive.hw.door import ARM as DOOR_ARM
 from executive.hw.motion import Motion, Unreachable, place_motion
 import executive.skills.predicates  # noqa: F401  (registers the predicates this spec names)
 from executive.skills.bound import Bound
@@ -103,4 +104,18 @@ def plan_put(b: Bound) -> Motion:
             return place_motion(world, arm, spot, support)
         except Unreachable as exc:
             first = first or exc
+    if support in world.doors and arm != DOOR_ARM and first is not None:
+        raise Unreachable(_door_side_reach(world, obj, arm, support)) from first
     raise first or Unreachable(f"no free place on {support} for {obj}")
+
+
+def _door_side_reach(world, obj: str, arm: str, fixture: str) -> str:
+    """Why a put into a cabinet with a door fails with the arm on the handle's side, and what works: the
+    hinge stands on the other side, so only the hinge-side arm reaches in past the open door's cabinet
+    edge (found: 'put cup 4 in refrigerator' with the cup in the left hand was refused as "robot link
+    l_forearm_roll_link touches refrigerator")."""
+    other = world.held.get(DOOR_ARM)
+    free_first = f"free the {DOOR_ARM} gripper (it holds {other.obj}), then " if other is not None else ""
+    return (f"{obj} is out of reach in the {fixture} for the {arm} arm: its door hinges on the {DOOR_ARM}, so only the"
+            f" {DOOR_ARM} arm reaches inside; {free_first}put {obj} down where it can be picked up again (e.g. on a"
+            f" counter), 'pick up {obj} with {DOOR_ARM} gripper' and put it in {fixture} with that hand")
