@@ -57,7 +57,25 @@ def scenario_arg(name: str) -> Scenario:
     try:
         return load_scenario(name)
     except ScenarioError as exc:
-        raise InputError(str(exc)) from exc
+        meant = meant_scenario(name)
+        text, head = str(exc), f"unknown scenario {name!r}"
+        if meant is not None and meant != name and text.startswith(head):
+            text = f"{head} (did you mean {meant!r}?){text[len(head):]}"
+        raise InputError(text) from exc
+
+
+def meant_scenario(text: str) -> str | None:
+    """The scenario name a lone word like `hanoii`, `Hanoi` or `box-sorting` was meant to be, if any."""
+    import difflib
+    word = text.strip()
+    if not word or any(c.isspace() for c in word) or "/" in word or word.endswith(".toml"):
+        return None
+    names = known_scenarios()
+    squashed = word.lower().replace("-", "_")
+    if squashed in names:
+        return squashed
+    close = difflib.get_close_matches(squashed, names, n=1, cutoff=0.75)
+    return close[0] if close else None
 
 
 def parse_initial(text: str | None) -> dict[str, str] | None:

@@ -1,6 +1,7 @@
 """`executive teach [SCENARIO] [INSTRUCTION]`: teach a running daemon, one-shot or at a prompt.
 
-At the prompt, lines are instructions; `:start [TASK]` begins a demonstration in a fresh world (the
+At the prompt, lines are instructions (blank lines and `#` comments are skipped, so a file of them can be
+piped in); `:start [TASK]` begins a demonstration in a fresh world (the
 scenario's start state: the world is reset, and the prompt says so), `:here [TASK]` begins one in the
 world as it is now (the protocol's `initial`), `:undo`, `:finish [KEYWORD, …]` (the words, comma-separated, that
 classify the task; searched by `library search`), `:abort`, `:quit` control it. Tab
@@ -68,6 +69,12 @@ def _completer(lex):
 
 def run(args) -> int:
     if args.instruction is None and args.scenario and not _is_scenario(args.scenario):
+        from executive.commands.common import known_scenarios, meant_scenario
+        meant = meant_scenario(args.scenario)
+        if meant is not None:
+            raise InputError(f"unknown scenario {args.scenario!r} (did you mean {meant!r}?); known scenarios:"
+                             f" {', '.join(known_scenarios())}; or give one instruction in quotes,"
+                             " e.g. executive teach \"move to blue disk\"")
         args.instruction, args.scenario = args.scenario, None  # `teach "pick up red disk"`: no SCENARIO given
     lex = _lexicon(args.scenario)
     client = connect(args)
@@ -126,7 +133,7 @@ def _prompt(client, args, lex) -> int:
             return 0
         for s in states.drain():
             last_state = s.get("state")
-        if not line:
+        if not line or line.startswith("#"):  # a comment, as in a script file: piped lines may carry them
             continue
         if line == ":quit":
             return 0
