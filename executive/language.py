@@ -62,6 +62,7 @@ RELATION_SYNONYMS: dict[str, str] = {
     "on the left of": "left of", "on the right of": "right of", "to the left side of": "left of",
     "to the right side of": "right of", "on the left side of": "left of", "on the right side of": "right of",
     "left side of": "left of", "right side of": "right of", "at the left of": "left of", "at the right of": "right of",
+    "in the middle of": "on", "in the centre of": "on", "in the center of": "on", "on the middle of": "on",
 }
 #: relation words that name no side; a `put` with one is refused saying which relations there are
 SIDELESS = ("next to", "beside", "besides", "by", "near", "alongside", "close to", "behind", "in front of", "under",
@@ -75,7 +76,8 @@ NAME_SYNONYMS: dict[str, str] = {
     "pot": "sauce pan", "cooking pot": "sauce pan", "frying pan": "sauce pan", "burner": "stove",
     "cooktop": "stove", "range": "stove", "chopping board": "cutting board", "chicken stock": "chicken broth",
     "stock": "chicken broth", "parmesan": "parmesan cheese", "parmigiano": "parmesan cheese",
-    "door": "refrigerator", "fridge door": "refrigerator",
+    "door": "refrigerator", "fridge door": "refrigerator", "heat": "stove", "stove top": "stove",
+    "stovetop": "stove", "gas": "stove", "place mat": "placemat",
 }
 
 #: everyday words for a *kind* of thing a world has several of → the kind's word there ("the fork": the
@@ -85,7 +87,7 @@ KIND_SYNONYMS: dict[str, str] = {
     "fork": "silverware roll", "knife": "silverware roll", "spoon": "silverware roll",
     "cutlery": "silverware roll", "silverware": "silverware roll", "utensils": "silverware roll",
     "napkin": "silverware roll", "flatware": "silverware roll", "roll": "silverware roll",
-    "mug": "cup", "glass": "cup", "dish": "plate",
+    "mug": "cup", "glass": "cup", "dish": "plate", "mat": "placemat", "place mat": "placemat",
 }
 
 #: what a thing stands in, said around its name ("the oil bottle", "the jar of rice", "the fridge door")
@@ -141,6 +143,8 @@ class Lexicon:
     subtasks: frozenset[str] = field(default_factory=frozenset)
     #: (movable object, its volume in m³): what "the small disk" and "the largest bowl" go by
     sizes: frozenset[tuple[str, float]] = field(default_factory=frozenset)
+    #: (room, the fixtures in it): a room is no place to move to, but the refusal can name what is in it
+    rooms: frozenset[tuple[str, tuple[str, ...]]] = field(default_factory=frozenset)
 
     # Derived tables, made once per lexicon (cached_property writes the frozen instance's __dict__):
     # every instruction on the command's critical path looks names up here (measured: parse took
@@ -160,6 +164,14 @@ class Lexicon:
     @functools.cached_property
     def _fixtures_lower(self) -> frozenset[str]:
         return frozenset(n.lower() for n in self.fixtures)
+
+    @functools.cached_property
+    def _name_words(self) -> frozenset[str]:
+        return frozenset(w for n in self._by_lower for w in n.split(" "))
+
+    @functools.cached_property
+    def _rooms(self) -> dict[str, tuple[str, ...]]:
+        return {r.lower(): fixtures for r, fixtures in self.rooms}
 
     @functools.cached_property
     def _sizes(self) -> dict[str, float]:
@@ -243,9 +255,20 @@ class Lexicon:
                                            else words[-1][:-1]]))
         names = self._by_lower
         for text in list(out):
+            head, _, number = text.rpartition(" ")
             kind = KIND_SYNONYMS.get(text)
             if kind is not None and text not in names and self.kind_of(kind):
                 add(kind)
+            elif number.isdigit() and head:  # "fork 2", "mat 1", "silverware 3": the kind's name with that number
+                kind = KIND_SYNONYMS.get(head, head)
+                numbered = [n for n in self.kind_of(kind) if n.endswith(" " + number)]
+                if len(numbered) == 1:
+                    add(numbered[0].lower())
+        words_of_names = self._name_words
+        for text in list(out):
+            first, _, rest = text.partition(" ")
+            if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS:
+                add(rest)  # "the wooden spoon": a word no name has, before one that is
         for text in list(out):
             for word in CONTAINER_WORDS:
                 if text.startswith(word + " of "):
@@ -364,6 +387,8 @@ _UNIT_WORD = r"(?:cups?|tbsps?|tbs|tablespoons?|mins?|minutes?|secs?|seconds?|s)
 #: amounts and durations in words → in numbers (only in pour, add and wait sentences: "a cup" is a cup
 #: to pick up elsewhere)
 _AMOUNT_WORDS: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
+    (r"^(pour|add) (\d+) (\d+)/(\d+) (" + _UNIT_WORD + ")",  # pour 1 1/2 cups (first: "bowl 3 1/2 cup" is bowl 3)
+     lambda m: f"{m.group(1)} {int(m.group(2)) + int(m.group(3)) / max(int(m.group(4)), 1):g} {m.group(5)}"),
     (r"\b(?:one and a half|an? (?:cup|tbsp|tablespoon) and a half)\b ?(" + _UNIT_WORD + r")?", r"1.5 \1"),
     (r"\bhalf (?:a |an |of a |of an )?(" + _UNIT_WORD + ")", r"1/2 \1"),
     (r"\b(?:a|one) half(?: of a| a)? (" + _UNIT_WORD + ")", r"1/2 \1"),
@@ -400,12 +425,13 @@ def tidy(text: str) -> str:
 
 def _digits(text: str) -> str:
     """A name's number in digits: "placemat one", "plate1", "placemat #2", "plate no. 3", "the fourth cup"."""
-    text = _NUMBER_MARK.sub(r"\1", text)
-    text = re.sub(r"\b([a-z]+)(\d+)\b", r"\1 \2", text)  # plate1
     words = text.split(" ")
     if len(words) > 1 and words[-1] in NUMBER_WORDS:  # placemat one
         words[-1] = str(NUMBER_WORDS[words[-1]])
-    elif len(words) > 1 and (words[0] in ORDINALS or re.fullmatch(r"\d+(?:st|nd|rd|th)", words[0])):
+    text = _NUMBER_MARK.sub(r"\1", " ".join(words))
+    text = re.sub(r"\b([a-z]+)(\d+)\b", r"\1 \2", text)  # plate1
+    words = text.split(" ")
+    if len(words) > 1 and (words[0] in ORDINALS or re.fullmatch(r"\d+(?:st|nd|rd|th)", words[0])):
         number = ORDINALS.get(words[0]) or int(re.sub(r"\D", "", words[0]))  # the fourth cup, the 2nd plate
         words = words[1:] + [str(number)]
     return " ".join(words)
@@ -453,7 +479,9 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
         pool = lex.objects if movable else lex.names
         if name.lower() in PRONOUNS and name.lower() not in lex.lower_names():
-            if movable:
+            if movable and name.lower() in ("everything", "it all", "all of it") and len(holding) == 1:
+                meant = holding[0]  # "pour everything into the bowl": what the robot holds
+            elif movable:
                 meant = it_object or (holding[0] if len(holding) == 1 else None)
             else:
                 meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
@@ -465,6 +493,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
             name = _bare(name)  # the scenario's own name wins over dropping an article
             if pool and name.lower() not in lex.lower_names():
+                room = lex._rooms.get(name.lower())
+                if room is not None:
+                    raise LanguageError(f"'{name}' is a room, not a place to {verb} by itself; name something in it:"
+                                        f" {', '.join(room)} (e.g. '{verb} {room[0]}')", list(room))
                 for spelled in lex.spellings(name):
                     if spelled in lex.lower_names() or lex._everyday(spelled) != spelled:
                         return lex.canonical(spelled, role, movable=movable)
@@ -526,7 +558,11 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                            obj(m.group(2), "target"), parse_amount(m.group(3)))
     if verb == "wait":
         return Instruction("wait", amount=parse_duration(rest))
-    if verb in ("stir", "chop", "turn on", "turn off", "open", "close"):
+    if verb in ("stir", "chop"):  # "chop the mushrooms with the knife", "cut the shallots into small pieces"
+        rest = re.sub(r" (?:with|using) (?:the |a |your )?(?:knife|spoon|wooden spoon)$| (?:into|in) (?:small |little |"
+                      r"tiny |thin |fine )?(?:pieces|bits|slices|chunks|cubes)$| (?:up|finely|well|thoroughly)$", "", rest)
+        return Instruction(verb, obj(rest, "object"))
+    if verb in ("turn on", "turn off", "open", "close"):
         return Instruction(verb, obj(rest, "object"))
     # a verb a domain added (its skill binds at most an object): `VERB` or `VERB OBJECT`
     return Instruction(verb, obj(rest, "object")) if rest else Instruction(verb)

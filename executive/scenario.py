@@ -393,7 +393,9 @@ class Scenario(_Strict):
             verbs = tuple(v for v in VERBS if v in self.verbs) + tuple(v for v in self.verbs if v not in VERBS)
             lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
                           verbs=verbs, subtasks=frozenset(subtasks),
-                          sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects))
+                          sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects),
+                          rooms=frozenset((r.name, tuple(sorted(f.name for f in self.fixtures if f.room == r.name
+                                                                and f.kind != "wall"))) for r in self.rooms))
             if len(cache) < 64:  # subtask sets grow with the library; a few are live at once
                 cache[subtasks] = lex
         return lex

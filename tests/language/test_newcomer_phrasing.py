@@ -169,3 +169,65 @@ def test_a_relation_that_names_no_side_is_refused_saying_which_would_do(word):
 ])
 def test_risotto_everyday_words(said, meant):
     assert parse(said, WORLDS["risotto"].lexicon()).text == meant
+
+
+@pytest.mark.parametrize("world", sorted(w for w, sc in WORLDS.items() if sc.rooms))
+def test_a_room_is_refused_naming_what_is_in_it(world):
+    scenario = WORLDS[world]
+    lex = scenario.lexicon()
+    for room in scenario.rooms:
+        inside = [f.name for f in scenario.fixtures if f.room == room.name and f.kind != "wall"]
+        for said in (f"go to the {room.name}", f"Walk to the {room.name.title()}."):
+            with pytest.raises(LanguageError) as err:
+                parse(said, lex)
+            assert f"'{room.name}' is a room" in str(err.value.args[0]).lower()
+            assert all(f in str(err.value) for f in inside) and "wall" not in str(err.value)
+
+
+@pytest.mark.parametrize("world", KITCHENS)
+def test_a_word_no_name_has_before_a_name_is_that_name(world):
+    lex = WORLDS[world].lexicon()
+    for name in sorted(lex.objects):
+        assert parse(f"pick up the shiny {name}", lex).text == f"pick up {name}"
+        assert parse(f"grab the wooden {name}.", lex).text == f"pick up {name}"
+
+
+def test_an_everyday_kind_word_with_a_number_is_that_numbered_thing():
+    lex = WORLDS["table_setting"].lexicon()
+    for name in sorted(lex.names):
+        kind, _, number = name.rpartition(" ")
+        if not number.isdigit():
+            continue
+        for word in [w for w, k in KIND_SYNONYMS.items() if k == kind and w not in {n.lower() for n in lex.names}]:
+            verb = "pick up" if name in lex.objects else "move to"
+            assert parse(f"{verb} {word} {number}", lex).text == f"{verb} {name}", word
+            assert parse(f"{verb} the {word} number {WORDS[int(number)]}", lex).text == f"{verb} {name}", word
+
+
+@pytest.mark.parametrize("tail", ["with the knife", "using a knife", "into small pieces", "in thin slices", "up", "finely"])
+def test_chop_and_stir_take_the_tool_or_manner_said_after_the_object(tail):
+    lex = WORLDS["risotto"].lexicon()
+    for food in ("mushrooms", "shallots", "chives"):
+        assert parse(f"chop the {food} {tail}", lex).text == f"chop {food}"
+        assert parse(f"cut the {food} {tail}.", lex).text == f"chop {food}"
+    assert parse("stir the pot with the spoon", lex).text == "stir sauce pan"
+    assert parse("stir the sauce pan well", lex).text == "stir sauce pan"
+
+
+def test_mixed_numbers_and_the_middle_of_a_placemat():
+    assert parse("pour 1 1/2 cups of broth into the pan", WORLDS["risotto"].lexicon()).text == \
+        "pour chicken broth into sauce pan 1.5 cup"
+    assert parse("put plate 1 in the middle of placemat one", WORLDS["table_setting"].lexicon()).text == \
+        "put plate 1 on placemat 1"
+
+
+def test_a_mistyped_numbered_name_is_refused_suggesting_it_not_read_as_a_bare_number():
+    with pytest.raises(LanguageError) as err:
+        parse("pick up plat 1", WORLDS["table_setting"].lexicon())
+    assert err.value.suggestions[0] == "plate 1"
+
+
+def test_pour_everything_is_what_the_robot_holds_even_after_naming_the_target():
+    lex = WORLDS["risotto"].lexicon()
+    assert parse("pour everything into the bowl", lex, it_object="bowl", holding=("sauce pan",)).text == \
+        "pour sauce pan into bowl all"
