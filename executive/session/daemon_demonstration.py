@@ -58,10 +58,27 @@ def not_owner(d: Daemon, instructor: str | None, what: str) -> Verdict | None:
                           f" it is finished or aborted)")
 
 
+def _who(instructor: str | None) -> str:
+    return instructor if instructor is not None else "an unnamed instructor (started without 'instructor')"
+
+
+def other_task(teach: TeachingSession, req: DemonstrationRequest) -> Verdict | None:
+    """A refusal when an action on the demonstration in progress names another task than its own: a
+    client that believes it is finishing `box_sorting` while `hanoi` is open must not finish (and teach
+    the robot) the wrong one. Nothing is applied; the demonstration stays as it was."""
+    if req.task is None or req.task == teach.task:
+        return None
+    return Verdict.reject(f"the demonstration in progress ({teach.record_id}) is of task {teach.task!r}, but this"
+                          f" {req.action} names task {req.task!r}; nothing was done. Send it with \"task\":"
+                          f" {teach.task!r} or without 'task' (or abort, then start a demonstration of"
+                          f" {req.task!r})")
+
+
 def start(d: Daemon, req: DemonstrationRequest) -> Verdict:
     if d.teach is not None:
-        return Verdict.reject(f"a demonstration of {d.teach.task} by {d.teach.instructor} is in progress;"
-                              " finish or abort it first")
+        return Verdict.reject(f"a demonstration of {d.teach.task} by {_who(d.teach.instructor)} is in progress"
+                              f" ({d.teach.record_id}); finish or abort it first ({{\"action\": \"finish\"}} or"
+                              f" {{\"action\": \"abort\"}})")
     if d.active_run is not None:
         return Verdict.reject("the robot is running a task autonomously; stop it first")
     refused = over_quota(d, req.instructor)
@@ -148,7 +165,8 @@ def on_demonstration(d: Daemon, req: DemonstrationRequest) -> Verdict:
         return start(d, req)
     teach = d.teach
     if teach is None and action == "finish" and d.last_finished is not None \
-            and req.instructor in (None, d.last_finished[0]):
+            and req.instructor in (None, d.last_finished[0]) \
+            and req.task in (None, d.last_finished[2].get("task")):
         _, rid, data = d.last_finished
         d.feedback("success", rid, f"demonstration {rid} was already finished; nothing new stored",
                    {**data, "repeated": True})
@@ -156,7 +174,7 @@ def on_demonstration(d: Daemon, req: DemonstrationRequest) -> Verdict:
     if teach is None:
         return Verdict.reject(f"no demonstration in progress; send {{\"action\": \"start\", \"task\": ...}} first"
                               f" (got {action!r})")
-    refused = not_owner(d, req.instructor, action)
+    refused = not_owner(d, req.instructor, action) or other_task(teach, req)
     if refused is not None:
         return refused
     if teach.busy and action in ("finish", "undo"):
