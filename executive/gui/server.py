@@ -9,8 +9,9 @@ the protocol: every button the page has becomes exactly one public query (`instr
 (a state equal to the one before it is not repeated).
 
 WebSocket messages (JSON text unless said otherwise):
-  server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "history": [feedback...]}`,
-                 `{"type": "feedback", "msg"}`, `{"type": "state", "msg"}`, `{"type": "alive", "alive"}`,
+  server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "status", "max_text", "server",
+                 "history": [feedback...]}`, `{"type": "feedback", "msg"}`, `{"type": "state", "msg"}`,
+                 `{"type": "alive", "alive", "vocabulary", "status", "state"}`,
                  `{"type": "reply", "rid", "reply"}` (a verdict or a query's answer),
                  binary: a camera frame = 8 bytes (big-endian float64, when it was taken, Unix s) + PNG.
   page → server: `{"op": "send", "kind": COMMAND, "body": {...}, "rid": N}`,
@@ -25,6 +26,7 @@ import asyncio
 import contextlib
 import json
 import logging
+import secrets
 import struct
 import sys
 from collections import deque
@@ -40,10 +42,15 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from executive.link import COMMANDS, QUERIES, LinkClient, NoReply
+from executive.link.fleet import ask_json
+from executive.link.messages import MAX_TEXT
 
 log = logging.getLogger("executive.gui")
 
 HISTORY = 400  # feedback messages a page that opens late still sees (the shared log)
+#: the verdict a page gets at once while no daemon is seen (a query would wait its 10 s time-out in vain)
+NOT_REACHABLE = ("the robot is not reachable: its daemon (`executive run`) is not running or not connected;"
+                 " nothing was sent. The header says 'robot … connected' again when it is back")
 STATIC = Path(str(resources.files("executive.gui") / "static"))
 
 
@@ -88,7 +95,12 @@ class Bridge:
         self.state: dict | None = None
         self.frame: bytes | None = None
         self.alive = False
+        self.instance = secrets.token_hex(6)  # tells a page whether a new hello comes from the server it knew
         self.vocabulary: dict | None = None
+        #: the daemon's `status` reply (mode, running, task) asked when it (re)appears: the daemon publishes
+        #: its state only when something changes, so a page server that starts (or a daemon that restarts)
+        #: later would otherwise show no mode at all, or the vanished daemon's, until the next command
+        self.status: dict | None = None
         self._watch: asyncio.Task | None = None
 
     # -- life -----------------------------------------------------------------------------------------
@@ -116,10 +128,16 @@ class Bridge:
             alive = self.client.daemon_alive
             if alive != self.alive:
                 self.alive = alive
+                self.state = self.status = None  # the state seen was the daemon's that went away (or none)
                 if alive:
                     await self._refresh()
-                self._all({"type": "alive", "alive": alive, "vocabulary": self.vocabulary})
+                self._all({"type": "alive", "alive": alive, "vocabulary": self.vocabulary, "status": self.status,
+                           "state": self.state})
             await asyncio.sleep(0.2)
+
+    def reachable(self) -> bool:
+        """The daemon is seen now (its liveliness token; `alive` follows it within 0.2 s)."""
+        return self.alive or self.client is not None and self.client.daemon_alive
 
     async def _refresh(self) -> None:
         try:
@@ -129,6 +147,8 @@ class Bridge:
             await self.ask("view", {})  # the daemon publishes a frame at once
         except NoReply:
             log.warning("the daemon did not answer the vocabulary query")
+        status = await asyncio.to_thread(ask_json, self.client._session, self.client.keys.status)
+        self.status = status if status and status.get("ok") else None
 
     # -- Zenoh → pages (event loop thread) ------------------------------------------------------------
     def _on_feedback(self, msg: dict) -> None:
@@ -170,6 +190,8 @@ class Bridge:
     async def send(self, kind: str, body: dict) -> dict:
         if kind not in COMMANDS:
             return {"ok": False, "id": None, "error": f"unknown command {kind!r}; valid: {', '.join(COMMANDS)}"}
+        if not self.reachable():
+            return {"ok": False, "id": None, "error": NOT_REACHABLE}
         who = body.get("instructor") if isinstance(body, dict) else None
         if isinstance(who, str):  # on the instructor's own key (PROTOCOL "Who may command")
             try:
@@ -182,6 +204,8 @@ class Bridge:
     async def ask(self, name: str, body: dict) -> dict:
         if name not in QUERIES:
             return {"ok": False, "error": f"unknown query {name!r}; valid: {', '.join(QUERIES)}"}
+        if not self.reachable():
+            return {"ok": False, "error": NOT_REACHABLE}
         return await self.client.ask_async(name, body, 10.0)
 
     async def serve_page(self, ws: WebSocket) -> None:
@@ -189,7 +213,8 @@ class Bridge:
         page = _Page(ws)
         self.pages.add(page)
         page.text({"type": "hello", "robot": self.robot, "alive": self.alive, "vocabulary": self.vocabulary,
-                   "state": self.state, "history": list(self.history)})
+                   "state": self.state, "status": self.status, "max_text": MAX_TEXT, "server": self.instance,
+                   "history": list(self.history)})
         if self.frame is not None:
             page.image(self.frame)
         pump = asyncio.create_task(page.pump())

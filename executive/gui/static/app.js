@@ -8,7 +8,7 @@ const LS = { mute: "executive.mute", tutorial: "executive.tutorial.done", instru
 const page = {
   ws: null, rid: 0, pending: new Map(), greeted: false, greetWaiters: new Set(), vocab: null, state: null, mode: "idle",
   builder: { verb: null, words: [], answer: null }, refs: new Map(), help: null,
-  lastRefusal: null, progressRows: new Map(),
+  refusals: [], progressRows: new Map(), maxText: 1000,
   frames: [],  // camera frames shown: their age when shown (tests and bench/gui.py read it)
 };
 window.executivePage = page;
@@ -22,6 +22,7 @@ function connect() {
   ws.onclose = () => {
     page.greeted = false;
     setConn("disconnected — reconnecting…", "down");
+    unreachable("not connected to the page server");
     for (const [, resolve] of page.pending) resolve({ ok: false, error: "the page lost its server connection" });
     page.pending.clear();
     setTimeout(connect, 1000);
@@ -33,7 +34,7 @@ function connect() {
       case "hello": return onHello(msg);
       case "feedback": return onFeedback(msg.msg, true);
       case "state": return onState(msg.msg);
-      case "alive": if (msg.vocabulary) setVocabulary(msg.vocabulary); return setAlive(msg.alive);
+      case "alive": return onAlive(msg);
       case "vocabulary": return setVocabulary(msg.vocabulary);
       case "reply": {
         const resolve = page.pending.get(msg.rid);
@@ -57,8 +58,13 @@ function greeted(ms) {
 }
 
 async function request(op, field, name, body) {
-  if (!(page.greeted && page.ws && page.ws.readyState === WebSocket.OPEN) && !(await greeted(10000))) {
-    return { ok: false, error: "the page is not connected to its server (waited 10 s); it keeps trying" };
+  // still connecting after loading: wait for the hello (10 s); connection lost after it worked: a new
+  // connection comes within a second or two if the server is there at all, so do not keep the person
+  // waiting 10 s to learn that nothing was sent
+  if (!(page.greeted && page.ws && page.ws.readyState === WebSocket.OPEN)
+      && !(await greeted(page.everGreeted ? 2500 : 10000))) {
+    return { ok: false, error: "the page is not connected to its server (`executive gui`, or `executive run … --gui`),"
+      + " so nothing was sent; it keeps trying to reconnect, and the header says 'robot … connected' when it is back" };
   }
   return new Promise((resolve) => {
     const rid = ++page.rid;
@@ -68,15 +74,47 @@ async function request(op, field, name, body) {
 }
 const ask = (name, body = {}) => request("ask", "name", name, body);
 
-/** Send one command; a refusal is logged with the daemon's reason. Resolves to the verdict. */
+/** Send one command; a refusal is logged once, in the page's words, with the daemon's reason. Resolves
+ * to the verdict. The daemon also publishes some refusals as `error` feedback (for every page), which
+ * may arrive before or after this page's verdict: the sender's page shows one REFUSED entry either way. */
 async function command(kind, body, what) {
   const verdict = await request("send", "kind", kind, body);
   if (!verdict.ok) {
-    page.lastRefusal = { text: body.text || what, at: Date.now() };
-    addEntry("error", "refused", `${what}: ${verdict.error}`);
+    const error = String(verdict.error || "refused");
+    const text = `${clip(what)}: ${plainly(error)}`;
+    const shown = [...$("log").querySelectorAll("li[data-reason]")].slice(-8).reverse()
+      .find((li) => li.dataset.reason === error && Date.now() - Number(li.dataset.at) < 5000);
+    if (shown) {  // the daemon's feedback came first: that entry becomes this page's refusal
+      delete shown.dataset.reason;
+      shown.querySelector(".cue").textContent = "refused";
+      shown.querySelector(".text").textContent = text;
+    } else {
+      page.refusals.push({ error, at: Date.now() });
+      addEntry("error", "refused", text);
+    }
     cue("error");
   }
   return verdict;
+}
+
+/** A text the person typed, shortened for the log (the whole of a pasted page is no help there). */
+function clip(text, n = 120) {
+  const chars = [...String(text)];
+  return chars.length > n ? `${chars.slice(0, n).join("")}… (${chars.length} characters)` : String(text);
+}
+
+/** The daemon's reasons speak its protocol (JSON requests, command lines, key names) to every client;
+ * on this page the same advice is a button to press. The reason itself is kept. */
+const PLAIN = [
+  [/send \{"action": "start"[^}]*\} first(?: \(got '[^']*'\))?/g, "press Start demonstration first"],
+  [/run `executive learn ([^`]+)` first/g, "teach it first: press Start demonstration, instruct the robot until the task is done, then press Finished (the robot learns from it), then Run task"],
+  [/send interrupt resume \(or stop\) first/g, "press Resume (or Stop) first"],
+  [/send a correction \(l3d\/[^)]*\) or an interrupt instead/g, "press Send to correct its last step, or Pause or Stop it"],
+];
+function plainly(error) {
+  let out = error;
+  for (const [re, words] of PLAIN) out = out.replace(re, words);
+  return clip(out, 400);
 }
 
 function setConn(text, cls) { const c = $("conn"); c.textContent = text; c.className = `conn ${cls}`; }
@@ -86,13 +124,25 @@ function setAlive(alive) {
 
 function onHello(msg) {
   page.robot = msg.robot;
+  page.maxText = msg.max_text || page.maxText;
   setAlive(msg.alive);
-  $("log").textContent = "";
+  if (page.server && msg.server !== page.server && $("log").children.length) {
+    // a new page server (`run --gui` restarts it with the daemon): its history starts afresh, so what
+    // this page already shows is kept rather than wiped, marked as from before
+    for (const row of page.progressRows.values()) row.remove();
+    addEntry("note", "note", "the robot's page server restarted: the entries above are from before");
+  } else {
+    $("log").textContent = "";
+  }
+  page.server = msg.server;
   page.progressRows.clear();
   for (const fb of msg.history || []) onFeedback(fb, false);
   if (msg.vocabulary) setVocabulary(msg.vocabulary);
-  if (msg.state) onState(msg.state);
-  page.greeted = true;
+  const wasTeaching = page.teaching && page.robotSeen;
+  if (msg.alive) { page.robotSeen = true; showStatus(msg.state, msg.status); }
+  else { unreachable("robot not reachable"); page.teaching = wasTeaching; }
+  if (msg.alive && wasTeaching && !page.teaching) lostDemonstration();
+  page.greeted = page.everGreeted = true;
   for (const done of page.greetWaiters) done();
   page.greetWaiters.clear();
 }
@@ -157,7 +207,16 @@ function renderBuilder() {
   }
   if (!a) { $("built").textContent = b.verb; return; }
   $("built").textContent = a.text + (a.slot && !a.complete ? ` ${a.before ? a.before + " " : ""}…` : "");
-  for (const word of a.choices) choices.append(button(word, () => { b.words.push(word); updateChoices(); }));
+  for (const word of a.choices) {
+    choices.append(button(word, () => { b.words.push(word); b.refocus = true; updateChoices(); }));
+  }
+  if (b.refocus) {
+    // the chosen button is gone with the old choices: a keyboard user's focus goes on to the next word, or
+    // to Send once nothing more is needed, instead of falling back to the top of the page
+    b.refocus = false;
+    const lost = document.activeElement === document.body || !document.activeElement;
+    if (lost) (choices.querySelector("button") || $("send")).focus();
+  }
   if (a.complete) {
     note.textContent = a.slot ? `Ready: press Send, or choose ${a.before ? "'" + a.before + " …'" : "more"} (optional).`
       : "Ready: press Send.";
@@ -177,6 +236,13 @@ async function sendInstruction() {
   if (!text) {
     addEntry("error", "error", page.builder.verb ? `'${builtText() || page.builder.verb}' is not complete yet: ${$("choice-note").textContent}`
       : "nothing to send: choose a verb and its words, or type an instruction");
+    cue("error");
+    return;
+  }
+  const length = [...text].length;  // as the daemon counts: characters, not UTF-16 units
+  if (length > page.maxText) {
+    addEntry("error", "error", `nothing sent: that text is ${length} characters long; an instruction is one short`
+      + ` sentence (at most ${page.maxText} characters), e.g. '${(page.vocab && page.vocab.verbs[0]) || "move to"} …'`);
     cue("error");
     return;
   }
@@ -260,8 +326,11 @@ function onFeedback(msg, live) {
   const data = msg.data || {};
   const instr = data.instruction || data.correction || data.call || page.refs.get(msg.ref);
   if (msg.kind === "ack" && instr && msg.ref) page.refs.set(msg.ref, instr);
-  if (msg.kind === "error" && msg.ref === null && page.lastRefusal && Date.now() - page.lastRefusal.at < 3000
-      && data.instruction === page.lastRefusal.text) { page.lastRefusal = null; return; } // already logged here
+  if (live && msg.kind === "error" && msg.ref === null && data.reason) {
+    page.refusals = page.refusals.filter((r) => Date.now() - r.at < 5000);
+    const i = page.refusals.findIndex((r) => r.error === data.reason);
+    if (i >= 0) { page.refusals.splice(i, 1); return; }  // this page's own refusal, already logged
+  }
   let text = msg.text || "";
   if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
@@ -272,8 +341,11 @@ function onFeedback(msg, live) {
   if (msg.kind === "progress" && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).querySelector(".text").textContent = text;
   } else {
-    const row = addEntry(msg.kind, CUE_LABEL[msg.kind] || msg.kind, text);
+    const row = addEntry(msg.kind, CUE_LABEL[msg.kind] || msg.kind, clip(text, 600));
     if (msg.kind === "progress") page.progressRows.set(msg.ref, row);
+    if (live && msg.kind === "error" && msg.ref === null && data.reason) {  // perhaps this page's refusal
+      row.dataset.reason = data.reason; row.dataset.at = String(Date.now());
+    }
   }
   if (["success", "error", "done"].includes(msg.kind) && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).remove();  // the running line was transient: ack, then the outcome
@@ -362,27 +434,102 @@ function hideSuggestions() {  // on every ack: touch the DOM only when there is 
 // ---------------------------------------------------------------- state: the robot panel
 function onState(msg) {
   page.state = msg;
-  const prevMode = page.mode;
-  page.mode = msg.mode;
   const s = msg.state || {};
-  $("mode").textContent = { teach: "teaching (demonstration)", autonomous: "autonomous", paused: "paused", idle: "idle" }[msg.mode] || msg.mode;
-  $("running").textContent = msg.running || "nothing";
+  setMode(msg.mode, msg.running);
   $("robot-at").textContent = s.robot ?? "–";
   $("left-gripper").textContent = s["left gripper"] ?? "–";
   $("right-gripper").textContent = s["right gripper"] ?? "–";
   const key = JSON.stringify(s);  // most states only change what is running: the lists stay as they are
   if (key !== page.placesKey) { page.placesKey = key; renderPlaces(s); }
-  $("undo").disabled = $("finish").disabled = !(msg.mode === "teach" || (msg.mode === "paused" && prevMode === "teach"));
-  $("pause").disabled = msg.mode === "paused";
-  $("resume").disabled = msg.mode !== "paused";
-  if (msg.mode !== "teach" && msg.mode !== "paused") hideSuggestions();
   if (!msg.running && page.builder.verb) scheduleRefresh(); // the world changed: what fits may have too
+}
+
+const MODE_TEXT = { teach: "teaching (demonstration)", autonomous: "autonomous", paused: "paused", idle: "idle" };
+
+/** The mode, from a state or (when no state has come since the daemon appeared) its `status` reply; and
+ * the buttons that only make sense in it. `page.teaching` survives a pause: a paused demonstration can
+ * still be undone or finished, however many states come while it is paused. */
+function setMode(mode, running, task) {
+  const was = page.teaching;
+  page.mode = mode;
+  if (mode === "teach") page.teaching = true;
+  else if (mode !== "paused") page.teaching = false;
+  $("mode").textContent = mode ? (MODE_TEXT[mode] || mode) : "–";
+  $("running").textContent = running || "nothing";
+  $("undo").disabled = $("finish").disabled = $("abort").disabled = !page.teaching;
+  $("pause").disabled = mode === "paused" || !mode;
+  $("resume").disabled = mode !== "paused";
+  if (page.teaching && !$("demo-status").textContent) {
+    setDemoStatus(`A demonstration${task ? ` of ${task}` : ""} is in progress.`, true);
+  } else if (!page.teaching && was && mode === "idle" && /in progress/.test($("demo-status").textContent)) {
+    setDemoStatus("", false);
+  }
+  if (mode !== "teach" && mode !== "paused") hideSuggestions();
+}
+
+/** The daemon came back (or the page server started after it): what the page showed may be stale. */
+function onAlive(msg) {
+  const wasTeaching = page.teaching && page.robotSeen;
+  if (msg.vocabulary) setVocabulary(msg.vocabulary);
+  setAlive(msg.alive);
+  if (!msg.alive) {
+    unreachable("robot not reachable");
+    page.teaching = wasTeaching;  // remembered to tell the person, when it is back, what became of it
+    return;
+  }
+  page.robotSeen = true;
+  showStatus(msg.state, msg.status);
+  if (wasTeaching && !page.teaching) lostDemonstration();
+}
+
+/** What the page knew of the robot is void while it cannot be reached: say so, offer nothing that needs it. */
+function unreachable(why) {
+  const teaching = page.teaching;
+  page.state = null; page.placesKey = null;
+  setMode(null, null);
+  page.teaching = teaching;
+  $("mode").textContent = why;
+  renderPlaces(null);
+  // the last picture stays, greyed and labelled: it is not what the robot sees now
+  const frame = document.querySelector(".camera-frame");
+  if ($("camera").getAttribute("src")) {
+    frame.classList.add("stale");
+    $("camera-wait").textContent = "No live picture (the robot is not reachable): the last one is shown";
+    $("camera-wait").hidden = false;
+  }
+}
+
+function lostDemonstration() {
+  addEntry("error", "note", "the robot restarted, so the demonstration in progress was not finished (its steps are"
+    + " kept, marked incomplete, and not learned from); press Start demonstration to begin again");
+  cue("error");
+  setDemoStatus("", false);
+}
+
+/** A state when the server has one, else the daemon's `status` (mode only; where things are comes with
+ * the robot's next state, which every command brings). */
+function showStatus(state, status) {
+  if (state) return onState(state);
+  page.state = null; page.placesKey = null;
+  if (status) setMode(status.mode, status.running, status.task);
+  else setMode(null, null);
+  renderPlaces(null);
 }
 
 let refreshTimer = null;
 function scheduleRefresh() { clearTimeout(refreshTimer); refreshTimer = setTimeout(updateChoices, 60); }
 
 function renderPlaces(s) {
+  if (!s || !Object.keys(s).length) {
+    for (const id of ["places", "containers", "others"]) $(id).textContent = "";
+    $("containers-box").hidden = true;
+    for (const id of ["robot-at", "left-gripper", "right-gripper"]) $(id).textContent = "–";
+    const li = document.createElement("li"); li.className = "unknown";
+    li.textContent = page.robotSeen && page.mode ? "not reported yet: shown after the robot's next step"
+      : "not known while the robot cannot be reached";
+    $("places").append(li);
+    return;
+  }
   const v = page.vocab;
   const objects = v ? v.objects : [];
   const byPlace = new Map();
@@ -441,6 +588,7 @@ function showFrame(buf) {
   const img = $("camera");
   img.onload = () => {
     $("camera-wait").hidden = true;
+    document.querySelector(".camera-frame").classList.remove("stale");
     page.frames.push({ age: Date.now() / 1000 - taken, at: performance.now() });
     if (page.frames.length > 1000) page.frames.shift();
     if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
@@ -539,7 +687,7 @@ const TUTORIAL = [
   ["Then its words", "Only the objects, places, prepositions and amounts that make sense right now are offered. Press them in order.", "choices"],
   ["Or type it", "You can also type an instruction (suggestions appear as you type) and press Enter or Send.", "typed"],
   ["Listen and read", "Each instruction is acknowledged, then succeeds or fails with a reason. You hear a short sound for each, and the log shows them; Sound turns the sounds off.", "log"],
-  ["Mistakes", "Undo takes back the last instruction (the world goes back too). When the task is done, press Finished: the robot learns from it.", "demo"],
+  ["Mistakes", "Undo takes back the last instruction (the world goes back too). When the task is done, press Finished: the robot learns from it. Abort demonstration ends it without learning.", "demo"],
   ["Skills it knows", "When your instructions start a skill the robot has learned before, it offers that skill as a button. Press it and the robot completes the skill for you.", "suggest"],
   ["Learned skills", "All skills it has learned are listed here. Give a skill a better name with Rename.", "library"],
   ["Let it work", "Run task lets the robot do the chosen task on its own. If it is unsure, it asks: press one of its options to answer.", "demo"],
@@ -598,6 +746,8 @@ function wire() {
   });
   $("undo").addEventListener("click", () => command("demonstration", { action: "undo", instructor: instructor() }, "undo"));
   $("finish").addEventListener("click", () => command("demonstration", { action: "finish", instructor: instructor(), ...finishKeywords() }, "finish the demonstration"));
+  // the daemon's refusals say "finish or abort it first": both are buttons here
+  $("abort").addEventListener("click", () => command("demonstration", { action: "abort", instructor: instructor() }, "abort the demonstration"));
   $("run-task").addEventListener("click", () => {
     const task = $("task").value || (page.vocab && page.vocab.scenario);
     let initial = null;
