@@ -6,6 +6,8 @@ so no arm can swing it from where the robot stands. The robot does what people d
 and to the handle's side (the *door pose*), takes the handle with the arm on the hinge's side,
 pulls the door round, stepping sideways behind it once the door has passed its front, lets go,
 tucks the arm and returns to its station (which the open door, beside the hinge, leaves free).
+With the right hand full it uses the left (`door_arm`), standing in front of the hinge and backing away
+as the door comes round (`GUIDE_OTHER_ARM`); with both full it refuses, saying to put one thing down.
 Closing is the same in reverse, from the angle the door stands at.
 
 Everything is planned before anything moves (`door_motion` raises Unreachable naming the obstacle):
@@ -48,9 +50,39 @@ _AROUND = sorted(((du, dv, dy) for du in (0.0, -0.05, 0.05, -0.1, 0.1) for dv in
                   for dy in (0.0, -0.1, 0.1)), key=lambda o: (abs(o[0]) + abs(o[1]) + 0.3 * abs(o[2]), o))
 
 
-def _guide(fridge: Refrigerator, angle: float) -> tuple[float, float, float]:
-    """The guide's base pose (world x, y, yaw) at `angle`, interpolated."""
-    pts = GUIDE
+#: the same for the other (left) arm, which a right hand full leaves to turn the door: the robot stands
+#: in front of the hinge and backs away as the door comes round (found by the same kind of dynamic
+#: programme over a grid of base poses, 0.1 m and 0.15 rad, for the seed's refrigerator)
+GUIDE_OTHER_ARM = ((0.0, 1.0, 0.1, -0.15), (0.25, 1.0, 0.1, -0.15), (0.5, 1.0, 0.1, -0.15), (0.75, 1.2, 0.0, -0.15),
+                   (1.0, 1.3, 0.0, -0.15), (1.25, 1.4, 0.0, -0.15), (1.5, 1.4, 0.0, -0.15), (OPEN_ANGLE, 1.4, 0.0, -0.15))
+
+
+def _on_handle(world: World, fridge: Refrigerator, arm: str) -> bool:
+    """Whether `arm`'s closed hand is on the handle (a swing halted half-way)."""
+    return math.dist(world.robot.tool_pose(arm)[0], fridge.handle_point(fridge.angle())) < 0.01 and \
+        world.robot.gripper_gap(arm) < 2 * _BAR_GRIP
+
+
+def door_arm(world: World, name: str, open_: bool) -> str:
+    """The hand that turns `name`'s door: one already on its handle, else the hinge-side (right) hand when
+    it is free, else the other (found: a newcomer carrying a cup in the right hand was told to put it down
+    before 'open the fridge'). Both full: Unreachable saying to put one thing down."""
+    fridge = world.doors[name]
+    other = "left" if ARM == "right" else "right"
+    for arm in (ARM, other):
+        if world.held.get(arm) is None and _on_handle(world, fridge, arm):
+            return arm
+    for arm in (ARM, other):
+        if world.held.get(arm) is None:
+            return arm
+    raise mo.Unreachable(f"both grippers are full ({world.held[ARM].obj} in the {ARM}, {world.held[other].obj} in the"
+                         f" {other}): turning the {name}'s door needs a free hand; put one of them down first, then"
+                         f" {'open' if open_ else 'close'} {name}")
+
+
+def _guide(fridge: Refrigerator, angle: float, arm: str = ARM) -> tuple[float, float, float]:
+    """The guide's base pose (world x, y, yaw) at `angle` for the arm on the handle, interpolated."""
+    pts = GUIDE if arm == ARM else GUIDE_OTHER_ARM
     for (a0, *g0), (a1, *g1) in zip(pts, pts[1:]):
         if angle <= a1 or (a1, *g1) == pts[-1]:
             t = min(max((angle - a0) / (a1 - a0), 0.0), 1.0)
@@ -75,18 +107,18 @@ def _grip_quat(fridge: Refrigerator, angle: float, up: bool) -> np.ndarray:
 
 
 def _held_q(world: World, fridge: Refrigerator, angle: float, seed: np.ndarray | None, allow: Allow,
-            point=None) -> np.ndarray | None:
+            point=None, arm: str = ARM) -> np.ndarray | None:
     """Arm joints holding the handle at `angle` from the base pose the robot has now, free of contact."""
     target = np.asarray(fridge.handle_point(angle) if point is None else point, float)
     best = None
     for up in (True, False):
-        q = world.robot.solve_ik(ARM, target, _grip_quat(fridge, angle, up), q_seed=seed,
+        q = world.robot.solve_ik(arm, target, _grip_quat(fridge, angle, up), q_seed=seed,
                                  local_first=seed is not None)
         if q is None or (seed is not None and float(np.max(np.abs(q - seed))) > ARM_JUMP):
             continue
-        free = planning.free(world, ARM, q, allow) is None
+        free = planning.free(world, arm, q, allow) is None
         if free and seed is not None and float(np.max(np.abs(q - seed))) > planning.CHECK_STEP:
-            free = planning.free_path(world, ARM, [seed, q], allow)
+            free = planning.free_path(world, arm, [seed, q], allow)
         if free:
             cost = 0.0 if seed is None else float(np.max(np.abs(q - seed)))
             if best is None or cost < best[0]:
@@ -95,12 +127,12 @@ def _held_q(world: World, fridge: Refrigerator, angle: float, seed: np.ndarray |
 
 
 def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], allow: Allow,
-           ends=None, start=None) -> list[tuple[float, tuple[float, float, float], np.ndarray]]:
+           ends=None, start=None, arm: str = ARM) -> list[tuple[float, tuple[float, float, float], np.ndarray]]:
     """(angle, base pose, arm joints) per slice along `angles`, the other arm at the ready pose.
     `ends(angle, q)` must accept the first and the last slice's arm (the hand can get on and off the
     handle there); `start` (base pose, arm joints): the hand already holds the handle there."""
     out: list[tuple[float, tuple[float, float, float], np.ndarray]] = []
-    other = "left" if ARM == "right" else "right"
+    other = "left" if arm == "right" else "right"
     world.robot.set_arm_q(other, world.robot.home_q(other))
     world.follow_held()
     prev_base, prev_q = None, None
@@ -110,7 +142,7 @@ def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], a
         angles = angles[1:] or angles
     for angle in angles:
         fridge.set_angle(angle)
-        gx, gy, gyaw = _guide(fridge, angle)
+        gx, gy, gyaw = _guide(fridge, angle, arm)
         c, s = math.cos(fridge.yaw), math.sin(fridge.yaw)
         found = None
         # near the guide first, then near where the base stood at the last slice
@@ -123,9 +155,9 @@ def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], a
                                           or abs(mo._wrap(base[2] - prev_base[2])) > 0.12):
                 continue
             world.robot.set_base(*base)
-            world.robot.set_arm_q(ARM, world.robot.home_q(ARM) if prev_q is None else prev_q)
+            world.robot.set_arm_q(arm, world.robot.home_q(arm) if prev_q is None else prev_q)
             world.follow_held()
-            q = _held_q(world, fridge, angle, prev_q, allow)
+            q = _held_q(world, fridge, angle, prev_q, allow, arm=arm)
             at_end = angle == angles[-1] or (angle == angles[0] and start is None)
             if q is not None and ends is not None and at_end and not ends(angle, q):
                 q = None
@@ -134,10 +166,10 @@ def _swing(world: World, fridge: Refrigerator, name: str, angles: list[float], a
                 break
         if found is None:
             world.robot.set_base(*(prev_base or (gx, gy, gyaw)))
-            world.robot.set_arm_q(ARM, world.robot.home_q(ARM) if prev_q is None else prev_q)
+            world.robot.set_arm_q(arm, world.robot.home_q(arm) if prev_q is None else prev_q)
             hit = planning.contact(world, allow)
-            why = f"the {planning.obstacle(hit, ARM)} is in the way: {hit}" if hit else \
-                f"the {ARM} hand cannot follow the handle from anywhere the base has room to stand"
+            why = f"the {planning.obstacle(hit, arm)} is in the way: {hit}" if hit else \
+                f"the {arm} hand cannot follow the handle from anywhere the base has room to stand"
             raise NoPath(f"the {name}'s door cannot turn past {math.degrees(angle):.0f}°: {why}")
         prev_base, prev_q = found
         out.append((angle, *found))
@@ -160,42 +192,34 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
     Raises Unreachable (with the obstacle) when any leg is blocked.
     """
     fridge = world.doors[name]
-    if world.held.get(ARM) is not None:
-        held = world.held[ARM].obj
-        other = "left" if ARM == "right" else "right"
-        carry = (f", or carry it in the {other} hand ('pick up {held} with {other} gripper' once it is down)"
-                 if world.held.get(other) is None else "")
-        raise mo.Unreachable(f"the {ARM} gripper holds {held}: the {name}'s door hinges on the {ARM} and is turned"
-                             f" with the {ARM} hand, so it must be free; put {held} down first{carry},"
-                             f" then {'open' if open_ else 'close'} {name}")
     start_angle = fridge.angle()
+    arm = door_arm(world, name, open_)
     goal = OPEN_ANGLE if open_ else 0.0
     start = world.robot.base()
     # a halted swing left the hand on the handle: the swing goes on from there
-    holding = math.dist(world.robot.tool_pose(ARM)[0], fridge.handle_point(start_angle)) < 0.01 and \
-        world.robot.gripper_gap(ARM) < 2 * _BAR_GRIP
+    holding = _on_handle(world, fridge, arm)
     # back to where the robot stood afterwards (its station, when a halted swing left it beside the door)
     station = _station(world, name) if holding else start
     free = mo._allow()
-    grip = Allow(grip=frozenset({name}), arm=ARM)
+    grip = Allow(grip=frozenset({name}), arm=arm)
     legs: list = []
     with planning.scope(world):
-        for arm in world.robot.ARMS:  # the ready pose first, as before any drive
-            if holding and arm == ARM:
+        for each in world.robot.ARMS:  # the ready pose first, as before any drive
+            if holding and each == arm:
                 continue
-            q, home = world.robot.arm_q(arm), world.robot.home_q(arm)
+            q, home = world.robot.arm_q(each), world.robot.home_q(each)
             if float(np.max(np.abs(q - home))) > 1e-6:
-                path = mo._plan(planning.arm_path, world, arm, q, home, free, what=f"the ready pose of the {arm} arm")
-                legs.append(mo._leg_joint(world, arm, path, free))
-            world.robot.set_arm_q(arm, home)
+                path = mo._plan(planning.arm_path, world, each, q, home, free, what=f"the ready pose of the {each} arm")
+                legs.append(mo._leg_joint(world, each, path, free))
+            world.robot.set_arm_q(each, home)
             world.follow_held()
 
         def ends(angle: float, q: np.ndarray) -> bool:  # the hand gets on and off the handle here
-            return _off_path(world, fridge, angle, q, free) is not None
+            return _off_path(world, fridge, angle, q, free, arm) is not None
 
         try:
             swing = _swing(world, fridge, name, _angles(start_angle, goal), grip, ends,
-                           start=(start, world.robot.arm_q(ARM)) if holding else None)
+                           start=(start, world.robot.arm_q(arm)) if holding else None, arm=arm)
         except NoPath as exc:
             raise mo.Unreachable(str(exc)) from exc
         first_angle, first_pose, q_first = swing[0]
@@ -203,14 +227,15 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
         if not holding:
             fridge.set_angle(first_angle)
             world.robot.set_base(*first_pose)
-            onto = list(reversed(_off_path(world, fridge, first_angle, q_first, free)))
-            away_in, untuck, drive_in = _clear_away(world, first_pose, onto[0], start, free, f"the {name}'s handle")
+            onto = list(reversed(_off_path(world, fridge, first_angle, q_first, free, arm)))
+            away_in, untuck, drive_in = _clear_away(world, first_pose, onto[0], start, free, f"the {name}'s handle",
+                                                    arm)
         last_angle, last_pose, q_last = swing[-1]
         fridge.set_angle(last_angle)
         world.robot.set_base(*last_pose)
-        off = _off_path(world, fridge, last_angle, q_last, free)
+        off = _off_path(world, fridge, last_angle, q_last, free, arm)
         away_out, tuck, drive_out = _clear_away(world, last_pose, off[-1], station, free,
-                                                f"back from the {name}'s door")
+                                                f"back from the {name}'s door", arm)
     drive_in = _reverse(drive_in, away_in)
     step_in = mo._base_poses(away_in, first_pose) if not holding else []
     step_out = mo._base_poses(last_pose, away_out)
@@ -220,16 +245,16 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
             yield from leg()
         if not holding:
             yield from mo._run_base(world, drive_in, free)
-            yield from mo._gripper_slices(world, ARM, 0.09, 2)
-            yield from mo._leg_joint(world, ARM, list(reversed(untuck)), free)()
+            yield from mo._gripper_slices(world, arm, 0.09, 2)
+            yield from mo._leg_joint(world, arm, list(reversed(untuck)), free)()
             yield from mo._run_base(world, step_in, free)
-            yield from mo._leg_path(world, ARM, onto[1:], free, mo.CART_SPEED, GRIP_BACK)()
-            yield from mo._gripper_slices(world, ARM, _BAR_GRIP, 2)
+            yield from mo._leg_path(world, arm, onto[1:], free, mo.CART_SPEED, GRIP_BACK)()
+            yield from mo._gripper_slices(world, arm, _BAR_GRIP, 2)
         prev = swing[0]
         for angle, base, q in swing[1:]:
             fridge.set_angle(angle)
             world.robot.set_base(*base)
-            world.robot.set_arm_q(ARM, q)
+            world.robot.set_arm_q(arm, q)
             world.follow_held()
             moved = math.dist(fridge.handle_point(angle), fridge.handle_point(prev[0]))
             world.sim_time += max(moved / mo.CART_SPEED, math.dist(base[:2], prev[1][:2]) / mo.BASE_SPEED)
@@ -238,14 +263,14 @@ def door_motion(world: World, name: str, open_: bool, effect) -> mo.Motion:
             yield
         if effect is not None:
             effect()
-        yield from mo._gripper_slices(world, ARM, 0.09, 2)
-        yield from mo._leg_path(world, ARM, off[1:], free, mo.CART_SPEED, GRIP_BACK)()
+        yield from mo._gripper_slices(world, arm, 0.09, 2)
+        yield from mo._leg_path(world, arm, off[1:], free, mo.CART_SPEED, GRIP_BACK)()
         yield from mo._run_base(world, step_out, free)
-        yield from mo._leg_joint(world, ARM, tuck, free)()
+        yield from mo._leg_joint(world, arm, tuck, free)()
         yield from mo._run_base(world, drive_out, free)
 
     verb = "open" if open_ else "close"
-    return mo.Motion(world, slices(), f"{verb} the {name} with the {ARM} arm")
+    return mo.Motion(world, slices(), f"{verb} the {name} with the {arm} arm")
 
 
 _BAR_GRIP = HANDLE_BAR + 0.002  # the fingers close on the bar's sides (kinematic hold)
@@ -291,12 +316,12 @@ def _drive(world: World, a, b, arms, allow: Allow, what: str):
     raise last
 
 
-def _clear_away(world: World, pose, q_off: np.ndarray, station, allow: Allow, what: str):
+def _clear_away(world: World, pose, q_off: np.ndarray, station, allow: Allow, what: str, arm: str = ARM):
     """Where the base steps back to from `pose` (the arm held still at `q_off`, just off the handle)
     until the arm can tuck to the ready pose and the base drive to `station`; returns that base pose,
     the tuck path and the drive's slices. Raises Unreachable naming what is in the way."""
-    other = "left" if ARM == "right" else "right"
-    held_still = {ARM: q_off, other: world.robot.home_q(other)}
+    other = "left" if arm == "right" else "right"
+    held_still = {arm: q_off, other: world.robot.home_q(other)}
     home = {a: world.robot.home_q(a) for a in world.robot.ARMS}
     c, s = math.cos(pose[2]), math.sin(pose[2])
     back, left = (-c, -s), (-s, c)  # the robot's backward and leftward (away from the hinge)
@@ -311,7 +336,7 @@ def _clear_away(world: World, pose, q_off: np.ndarray, station, allow: Allow, wh
                     planning.check_base_slices(world, [pp for pp, _ in mo._base_poses(pose, away)], held_still,
                                                allow, what)
                 world.robot.set_base(*away)
-                tuck = planning.arm_path(world, ARM, q_off, home[ARM], allow, what=f"the ready pose of the {ARM} arm")
+                tuck = planning.arm_path(world, arm, q_off, home[arm], allow, what=f"the ready pose of the {arm} arm")
                 drive = _drive(world, away, station, home, allow, what)
             return away, tuck, drive
         except NoPath as exc:
@@ -319,20 +344,20 @@ def _clear_away(world: World, pose, q_off: np.ndarray, station, allow: Allow, wh
     raise mo.Unreachable(str(last))
 
 
-def _off_path(world: World, fridge: Refrigerator, angle: float, q: np.ndarray, allow: Allow):
+def _off_path(world: World, fridge: Refrigerator, angle: float, q: np.ndarray, allow: Allow, arm: str = ARM):
     """The open hand's straight way off the handle held at `q`, GRIP_BACK out along the door's normal
     (joint waypoints, `q` first), touching nothing; None when the arm cannot move so."""
-    gap = world.robot.gripper_gap(ARM)
+    gap = world.robot.gripper_gap(arm)
     with planning.scope(world):
-        world.robot.set_arm_q(ARM, q)
-        quat = world.robot.tool_pose(ARM)[1]
-        world.robot.set_gripper(ARM, 0.09)
+        world.robot.set_arm_q(arm, q)
+        quat = world.robot.tool_pose(arm)[1]
+        world.robot.set_gripper(arm, 0.09)
         try:
             a = np.asarray(fridge.handle_point(angle))
-            path = world.robot.cartesian_path(ARM, a, _pre_point(fridge, angle), 5, quat=quat, q_seed=q)
+            path = world.robot.cartesian_path(arm, a, _pre_point(fridge, angle), 5, quat=quat, q_seed=q)
             if path is None or float(np.max(np.abs(path[0] - q))) > 1e-3 or \
-                    not planning.free_path(world, ARM, path, allow):
+                    not planning.free_path(world, arm, path, allow):
                 return None
             return path
         finally:
-            world.robot.set_gripper(ARM, gap)
+            world.robot.set_gripper(arm, gap)

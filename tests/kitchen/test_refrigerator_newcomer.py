@@ -3,8 +3,8 @@
 Found with held-out sequences of my own: after 'open the fridge', 'move to counter' was refused as "it
 lies too far back for the arms to reach" (the open door's margin touched the counter's station by a
 centimetre); a put into the fridge with the left hand was refused as "robot link l_forearm_roll_link
-touches refrigerator"; opening it with the right hand full said only "put it down first". Every refusal
-must say what was wrong and what would work."""
+touches refrigerator"; opening it with a cup in the right hand was refused ("put it down first") although
+the left hand was free. Every refusal must say what was wrong and what would work."""
 
 from __future__ import annotations
 
@@ -52,17 +52,35 @@ def test_with_the_door_open_every_place_is_reached_or_the_refusal_names_what_is_
         assert "counter" in reached and "sink" in reached  # beside the open door: a step sideways does
 
 
-def test_opening_the_fridge_with_the_right_hand_full_says_which_hand_and_what_to_do():
+def test_a_newcomer_carrying_a_cup_in_the_right_hand_opens_the_fridge_with_the_left_and_puts_the_cup_in():
     with World(SCENARIO) as world:
         s = _session(world)
         _ok(s, "go to the counter")
-        _ok(s, "pick up plate 4 with your right hand")
+        _ok(s, "pick up cup 4 with your right hand")
+        _ok(s, "go to the fridge")
+        station = world.robot.base()
+        _ok(s, "open the fridge")
+        assert world.doors["refrigerator"].is_open()
+        assert world.holder_of("cup 4") == "right" and world.held.get("left") is None  # let go of the handle
+        assert max(abs(a - b) for a, b in zip(world.robot.base(), station)) < 1e-6  # back at its station
+        _ok(s, "put the cup in the fridge")
+        assert world.support("cup 4") == "refrigerator"
+        _ok(s, "close the fridge")
+        assert not world.doors["refrigerator"].is_open()
+
+
+def test_opening_the_fridge_with_both_hands_full_is_refused_saying_to_put_one_down():
+    with World(SCENARIO) as world:
+        s = _session(world)
+        _ok(s, "go to the counter")
+        _ok(s, "pick up plate 4 with the right hand")
+        _ok(s, "pick up cup 4 with the left hand")
         _ok(s, "go to the fridge")
         r = s.command("open the fridge")
         assert r.status == "refused"
-        assert "right" in r.reason and "plate 4" in r.reason and "put plate 4 down" in r.reason
-        assert "pick up plate 4 with left gripper" in r.reason, r.reason
+        assert "plate 4" in r.reason and "cup 4" in r.reason and "put one of them down" in r.reason, r.reason
         assert not world.doors["refrigerator"].is_open()
+        assert world.holder_of("plate 4") == "right" and world.holder_of("cup 4") == "left"
 
 
 @pytest.mark.parametrize("kind", [pytest.param(k, marks=() if k == "cup" else pytest.mark.slow)

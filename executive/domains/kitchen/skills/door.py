@@ -6,7 +6,7 @@ from __future__ import annotations
 import executive.domains.kitchen.predicates  # noqa: F401  (registers the predicates this spec names)
 import executive.skills.predicates  # noqa: F401  (registers the generic predicates this spec names)
 from executive.domains.kitchen.state import log_door
-from executive.hw.door import door_motion
+from executive.hw.door import door_arm, door_motion
 from executive.hw.motion import Motion
 from executive.skills.bound import Bound
 from executive.skills.registry import skill
@@ -35,9 +35,8 @@ CLOSE = SkillSpec(
 
 def _swing(b: Bound, open_: bool) -> Motion:
     world, name = b.world, b.obj
-    motion = door_motion(world, name, open_, lambda: log_door(world, name, open_))
-    b.gripper = "right gripper"
-    return motion
+    b.gripper = f"{door_arm(world, name, open_)} gripper"  # the right hand, or the left when the right is full
+    return door_motion(world, name, open_, lambda: log_door(world, name, open_))
 
 
 @skill(OPEN)
