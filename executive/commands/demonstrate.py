@@ -15,7 +15,8 @@ def register(sub) -> None:
     p.add_argument("scenario", metavar="SCENARIO", help=scenario_help("the world the scripts run in"))
     p.add_argument("--script", required=True, metavar="FILE",
                    help='JSON Lines file, one demonstration per line: {"task", "instructor", "initial",'
-                        ' "instructions": [...]} (see README)')
+                        ' "instructions": [...]} (see README); blank lines and # comments are skipped, and a'
+                        ' demonstration may go on over several lines')
     p.add_argument("--json", action="store_true", help="one JSON object per demonstration: {task, instructor, instructions, valid, bad,"
                         " undo, goal_reached, id, ...} instead of a summary line")
     p.add_argument("--show-tree", action="store_true", help="print the behaviour tree before running")
@@ -34,7 +35,10 @@ def run(args) -> int:
             if isinstance(line, ScriptError):
                 print(f"executive demonstrate: {line}", file=sys.stderr)
                 return EXIT_INPUT
-            world = make_world(scenario, args, initial=line.initial, goal=line.goal or args.goal)
+            try:
+                world = make_world(scenario, args, initial=line.initial, goal=line.goal or args.goal)
+            except InputError as exc:  # an unknown object, fixture or goal: say which line named it
+                raise InputError(f"{args.script}:{number}: {exc}") from exc
             try:
                 session = TeachingSession(world, library, task=line.task or scenario.name,
                                           instructor=line.instructor, scenario=scenario.name,
