@@ -491,6 +491,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
+            others = (it, it_object) if name.lower().startswith("another ") else ()  # not the one just used
             name = _bare(name)  # the scenario's own name wins over dropping an article
             if pool and name.lower() not in lex.lower_names():
                 room = lex._rooms.get(name.lower())
@@ -501,7 +502,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                     if spelled in lex.lower_names() or lex._everyday(spelled) != spelled:
                         return lex.canonical(spelled, role, movable=movable)
                     meant = _one_of_a_kind(lex, spelled, role, movable, focus, holding,
-                                           any_one=indefinite, skip_held=verb == "pick up", said=name)
+                                           any_one=indefinite, skip_held=verb == "pick up", said=name, others=others)
                     if meant is not None:
                         return meant
         return lex.canonical(name, role, movable=movable)
@@ -578,10 +579,16 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
         first, second = t[:m.start()], t[m.end():]
         if any(second == c or second.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))):
             raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
+        said = next((c for c, _ in _verb_candidates(tuple(lex.verbs)) if first.startswith(c + " ")), None)
+        verb = VERB_SYNONYMS.get(said, said) if said else None
+        if verb in ("pick up", "move to") and lex.names:  # "get a cup and a fork": two things, one at a time
+            raise LanguageError(f"'{text}' names two things; the robot takes one per instruction: send '{first}',"
+                                f" then '{said} {second}'")
 
 
 def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...],
-                   any_one: bool = False, skip_held: bool = False, said: str | None = None) -> str | None:
+                   any_one: bool = False, skip_held: bool = False, said: str | None = None,
+                   others: tuple[str | None, ...] = ()) -> str | None:
     """What a word that is no name means when it names a kind: by a size word ("the small disk"), else
     the one of the kind in focus ("the plate" held); None when it names no kind (the caller's
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
@@ -594,11 +601,15 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     if len(candidates) < 2:
         return None
     tiers = (focus() if callable(focus) else focus) if focus else ()
-    if skip_held:
-        tiers = tuple(tuple(n for n in tier if n not in holding) for tier in tiers)
+    if skip_held or others:  # picking up: not what it holds; "another": not the one named last either
+        tiers = tuple(tuple(n for n in tier if n not in (holding if skip_held else ()) and n not in others)
+                      for tier in tiers)
     meant = _in_focus(candidates, tiers, any_one)
     if meant is not None:
         return meant
+    if skip_held and tiers and not any(n in tier for tier in tiers for n in candidates):
+        raise LanguageError(f"none of {', '.join(candidates)} is in the robot's hands or within its reach here;"
+                            f" move to one first, e.g. 'move to {candidates[0]}'", list(candidates))
     held = [n for n in candidates if n in holding]
     why = f" (the robot holds {' and '.join(held)})" if len(held) > 1 else ""
     word = f"'{name}'" if said is None or name in said.lower() else f"'{said}' (a {name} here)"

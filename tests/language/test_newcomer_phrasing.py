@@ -231,3 +231,21 @@ def test_pour_everything_is_what_the_robot_holds_even_after_naming_the_target():
     lex = WORLDS["risotto"].lexicon()
     assert parse("pour everything into the bowl", lex, it_object="bowl", holding=("sauce pan",)).text == \
         "pour sauce pan into bowl all"
+
+
+def test_two_things_in_one_pick_up_are_refused_saying_how_to_send_them():
+    lex = WORLDS["table_setting"].lexicon()
+    for verb in ("get", "pick up", "grab"):
+        with pytest.raises(LanguageError) as err:
+            parse(f"{verb} a cup and a fork", lex)
+        assert f"send '{verb} a cup', then '{verb} a fork'" in str(err.value)
+
+
+def test_another_is_not_the_one_named_last_and_a_kind_out_of_reach_says_to_move_first():
+    lex = WORLDS["table_setting"].lexicon()
+    reach = ((), ("bowl 4",), ("bowl 4", "bowl 5"))
+    assert parse("pick up another bowl", lex, it="bowl 4", it_object="bowl 4", focus=reach).text == "pick up bowl 5"
+    with pytest.raises(LanguageError, match="within its reach here; move to one first, e.g. 'move to plate 1'"):
+        parse("pick up another plate", lex, it="plate 4", it_object="plate 4", focus=((), ("plate 4",), ()))
+    with pytest.raises(LanguageError, match="could be plate 1"):  # where to go is still asked, not 'move first'
+        parse("move to the plate", lex, focus=((), (), ()))
