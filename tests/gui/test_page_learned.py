@@ -141,3 +141,38 @@ def test_rename_a_learned_subtask_from_the_page(copy_of, browser):
         daemon.close()
     with Library(copy_of) as library:
         assert "carry" in library.diagram_names(kind="subtask")
+
+
+def test_send_while_a_run_is_paused_corrects_it(copy_of, browser):
+    """Found: Pause during an autonomous run, then an answer typed and sent: the page sent it as an
+    instruction (it corrected only while the mode read "autonomous", and a paused run reads "paused"), so
+    the daemon refused it ("the robot is running a task autonomously; send a correction ...")."""
+    from playwright.sync_api import expect
+    daemon, server = _serve(copy_of, "hanoi")
+    try:
+        page = new_page(browser, server.url, width=390, height=844)
+        page.get_by_role("textbox", name="Instructor").fill("p46")
+        for words in (("move to", "blue disk"), ("pick up", "blue disk"), ("move to", "middle peg"),
+                      ("put", "blue disk", "on", "middle peg")):
+            assert "SUCCESS" in send_and_wait(page, *words)
+        page.get_by_label("Run from").select_option("now")
+        n = len(log_texts(page))
+        page.get_by_role("button", name="Run task").click()
+        wait_log(page, lambda t: t.startswith("HELP"), after=n)
+        expect(page.get_by_role("group", name="Help options")).to_be_in_viewport(timeout=30_000)  # on a phone too
+        page.get_by_role("button", name="Pause", exact=True).click()
+        expect(page.locator("#mode")).to_have_text("paused", timeout=30_000)
+        n = len(log_texts(page))
+        box = page.get_by_role("textbox", name="Instruction")
+        box.fill("fetch_put(blue disk, left peg)")
+        box.press("Enter")
+        acked = wait_log(page, lambda t: "fetch_put(blue disk, left peg)" in t and (
+            t.startswith("ACK") or t.startswith("REFUSED")), after=n)
+        assert acked.startswith("ACK") and "correction" in acked, acked
+        page.get_by_role("button", name="Stop", exact=True).click()
+        wait_log(page, lambda t: t.startswith("DONE"), after=n)
+    finally:
+        server.close()
+        daemon.close()
+    runs = Library(copy_of).executions("hanoi")
+    assert any(e["kind"] == "correction" and e["data"]["instructor"] == "p46" for r in runs for e in r.events)

@@ -259,3 +259,33 @@ def test_page_server_says_at_once_when_the_daemon_is_gone(tmp_path, browser):
         if daemon.poll() is None:
             daemon.kill()
         daemon.wait(timeout=30)
+
+
+WORLDS = {"hanoi": "Towers of Hanoi", "box_sorting": "Sort six boxes", "risotto": "mushroom risotto",
+          "table_setting": "Set the dining table"}
+
+
+@pytest.mark.parametrize("scenario", sorted(WORLDS))
+def test_every_world_says_what_the_task_is_and_what_the_robot_is_doing(tmp_path, browser, scenario):
+    """A newcomer opening the page in any world: the task is said in words (the page named only the
+    scenario, e.g. 'box_sorting'), the mode is shown at once, and only Start is offered of the controls."""
+    from daemon_helpers import DaemonProcess
+    from gui_helpers import PageServer
+    daemon = DaemonProcess(tmp_path / "lib", scenario, speed=0.0)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready(90)
+        page = new_page(browser, server.url, width=390, height=844)
+        expect(page.locator("#task-about")).to_contain_text(WORLDS[scenario], timeout=T)
+        expect(page.locator("#mode")).to_have_text("idle", timeout=T)
+        for name in ("Undo", "Finished", "Abort demonstration"):
+            expect(page.get_by_role("button", name=name, exact=True)).to_be_disabled()
+        expect(page.get_by_role("button", name="Start demonstration")).to_be_enabled()
+        assert page.evaluate("document.documentElement.scrollWidth <= document.documentElement.clientWidth")
+        page.context.close()
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()

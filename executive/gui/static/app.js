@@ -109,7 +109,7 @@ const PLAIN = [
   [/send \{"action": "start"[^}]*\} first(?: \(got '[^']*'\))?/g, "press Start demonstration first"],
   [/run `executive learn ([^`]+)` first/g, "teach it first: press Start demonstration, instruct the robot until the task is done, then press Finished (the robot learns from it), then Run task"],
   [/send interrupt resume \(or stop\) first/g, "press Resume (or Stop) first"],
-  [/send a correction \(l3d\/[^)]*\) or an interrupt instead/g, "press Send to correct its last step, or Pause or Stop it"],
+  [/send a correction \(l3d\/[^)]*\) or an interrupt instead/g, "answer its question with one of its options, or press Stop first"],
 ];
 function plainly(error) {
   let out = error;
@@ -152,6 +152,8 @@ function setVocabulary(v) {
   page.vocab = v;
   page.placesKey = null;  // the places panel sorts by the vocabulary's objects: draw it again
   $("title").textContent = `Teach the robot: ${v.scenario}`;
+  // what the task is: a newcomer opening the page has nowhere else to read it
+  setText($("task-about"), v.description ? `The task: ${v.description}.` : "");
   const verbs = $("verbs");
   verbs.textContent = "";
   for (const verb of v.verbs) {
@@ -246,7 +248,7 @@ async function sendInstruction() {
     cue("error");
     return;
   }
-  const kind = page.mode === "autonomous" ? "correction" : "instruction";
+  const kind = page.autonomous ? "correction" : "instruction";
   // send first, tidy up once answered: the instruction leaves in the click's own task, and the builder
   // and the box are cleared with the verdict (just after the ack), so the click itself changes nothing
   // to draw and the page's main thread is idle when the ack arrives (clearing them at once cost a
@@ -395,7 +397,10 @@ function setDemoStatus(text, on) { const s = $("demo-status"); s.textContent = t
 function showHelp(msg) {
   const data = msg.data || {};
   page.help = msg;
+  const wasHidden = $("help-box").hidden;
   $("help-box").hidden = false;
+  // the robot waits for an answer: on a phone the question may be below the fold, so bring it into view
+  if (wasHidden) requestAnimationFrame(() => $("help-box").scrollIntoView({ block: "nearest" }));
   const why = { ambiguous: "two or more next steps look equally good", unknown_state: "it has never seen this situation" }[data.reason] || data.reason;
   $("help-text").textContent = `It is not sure what to do next (${why}). Choose what it should do:`;
   const opts = $("help-options"), more = $("help-more");
@@ -454,6 +459,8 @@ function setMode(mode, running, task) {
   page.mode = mode;
   if (mode === "teach") page.teaching = true;
   else if (mode !== "paused") page.teaching = false;
+  if (mode === "autonomous") page.autonomous = true;  // a paused run is still a run: Send corrects it
+  else if (mode !== "paused") page.autonomous = false;
   $("mode").textContent = mode ? (MODE_TEXT[mode] || mode) : "–";
   $("running").textContent = running || "nothing";
   $("undo").disabled = $("finish").disabled = $("abort").disabled = !page.teaching;
