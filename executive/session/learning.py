@@ -278,6 +278,23 @@ def update_with(library: Library, task: str, record_id: str | None = None, *,
     return store_update(library, compute_update(read_update(library, task, instructors=who)))
 
 
+def _no_diagram(library: Library, task: str, version: int | None, instructor: str | None) -> str:
+    """Why there is no policy to run, and what there is instead: a mistyped task (`hanoii`) or instructor
+    would otherwise only be told to learn a task that was never taught."""
+    who = f" for instructor '{instructor}'" if instructor else ""
+    text = f"no diagram for task '{task}'{who}; run `executive learn {task}` first"
+    versions = library.diagram_versions(task)
+    own = sorted({v["instructor"] for v in versions if v["instructor"] is not None})
+    if instructor is not None and versions:
+        return (f"{text}; instructors with their own diagram of {task}: {', '.join(own) or 'none'}"
+                " (or leave the instructor out for the shared one)")
+    if version is not None and versions:
+        shared = sorted({v["version"] for v in versions if v["instructor"] is None})
+        return f"no version {version} of task '{task}'; its versions: {', '.join(map(str, shared))}"
+    tasks = library.diagram_names("task")
+    return f"{text}; tasks with a diagram: {', '.join(tasks) if tasks else 'none yet'}"
+
+
 def load_policy(library: Library, task: str, *, version: int | None = None, instructor: str | None = None):
     if version is None and instructor is None:
         # the shared policy: the newest version not tailored to one instructor
@@ -285,8 +302,7 @@ def load_policy(library: Library, task: str, *, version: int | None = None, inst
         version = max(shared) if shared else None
     found = library.load_diagram(task, version=version, instructor=instructor)
     if found is None:
-        who = f" for instructor '{instructor}'" if instructor else ""
-        raise NothingToLearn(f"no diagram for task '{task}'{who}; run `executive learn {task}` first")
+        raise NothingToLearn(_no_diagram(library, task, version, instructor))
     return policy_from_json(found[1], task)
 
 
