@@ -17,6 +17,34 @@ if TYPE_CHECKING:
     from executive.session.daemon import Daemon
 
 
+#: the fields each data query reads, with an example request (docs/protocol.md, Data queries); anything else
+#: is refused, as a command's unknown field is: `{"Look": "left"}` must not quietly mean `{}`
+FIELDS: dict[str, tuple[tuple[str, ...], str]] = {
+    "vocabulary": ((), "{}"),
+    "choices": (("verb", "words"), '{"verb": "put", "words": ["blue disk"]}'),
+    "view": (("look",), '{"look": "left"}'),
+    # (`document`: the one a pull fetched, put there by the daemon itself; fleet_serve.with_pull)
+    "library": (("action", "old", "new", "from", "name", "document"), '{"action": "list"}'),
+}
+
+
+def _unknown_fields(name: str, req: dict) -> dict | None:
+    allowed, example = FIELDS[name]
+    unknown = sorted(str(k) for k in req if k not in allowed)
+    if not unknown:
+        return None
+    valid = ", ".join(allowed) if allowed else "none"
+    return {"ok": False, "error": f"{name} query: unknown field{'s' if len(unknown) > 1 else ''}"
+                                  f" {', '.join(repr(u) for u in unknown)}; valid fields: {valid}; e.g. {example}"}
+
+
+def _checked(name: str, answer: Callable[[Daemon, dict], dict]) -> Callable[[Daemon, dict], dict]:
+    def checked(d: Daemon, req: dict) -> dict:
+        return _unknown_fields(name, req) or answer(d, req)
+    checked.__doc__ = answer.__doc__
+    return checked
+
+
 def vocabulary(d: Daemon, req: dict) -> dict:
     from executive.session.page import vocabulary as words
     listing = library(d, {})
@@ -71,5 +99,7 @@ def fleet(d: Daemon, req: dict) -> dict:
 
 
 QUERIES: dict[str, Callable[[Daemon, dict], dict]] = {
-    "view": view, "vocabulary": vocabulary, "choices": choices, "library": library, "fleet": fleet}
+    **{name: _checked(name, answer) for name, answer in
+       (("view", view), ("vocabulary", vocabulary), ("choices", choices), ("library", library))},
+    "fleet": fleet}
 PAGE_QUERIES = ("view", "vocabulary", "choices", "library")
