@@ -76,7 +76,7 @@ NAME_SYNONYMS: dict[str, str] = {
     "pot": "sauce pan", "cooking pot": "sauce pan", "frying pan": "sauce pan", "burner": "stove",
     "cooktop": "stove", "range": "stove", "chopping board": "cutting board", "chicken stock": "chicken broth",
     "stock": "chicken broth", "parmesan": "parmesan cheese", "parmigiano": "parmesan cheese",
-    "door": "refrigerator", "fridge door": "refrigerator", "heat": "stove", "stove top": "stove",
+    "door": "refrigerator", "fridge door": "refrigerator", "risotto": "sauce pan", "heat": "stove", "stove top": "stove",
     "stovetop": "stove", "gas": "stove", "place mat": "placemat",
 }
 
@@ -380,10 +380,11 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
     (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
+    (r"^pour " + _AMOUNT_TAIL + r" (into|in|onto) (.+)$", r"pour it \2 \3 \1"),  # pour 1 cup into the pan (held)
 ))
 
 
-_UNIT_WORD = r"(?:cups?|tbsps?|tbs|tablespoons?|mins?|minutes?|secs?|seconds?|s)\b"
+_UNIT_WORD = r"(?:cups?|tbsps?|tbs|tablespoons?|mins?|minutes?|secs?|seconds?|s)\b(?! \d)"  # not "a cup 1" (a name)
 #: amounts and durations in words → in numbers (only in pour, add and wait sentences: "a cup" is a cup
 #: to pick up elsewhere)
 _AMOUNT_WORDS: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
@@ -479,7 +480,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
         pool = lex.objects if movable else lex.names
         if name.lower() in PRONOUNS and name.lower() not in lex.lower_names():
-            if movable and name.lower() in ("everything", "it all", "all of it") and len(holding) == 1:
+            if movable and (name.lower() in ("everything", "it all", "all of it") or role == "source") \
+                    and len(holding) == 1:
                 meant = holding[0]  # "pour everything into the bowl": what the robot holds
             elif movable:
                 meant = it_object or (holding[0] if len(holding) == 1 else None)
@@ -535,6 +537,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             raise LanguageError(
                 f"'{sideless[1]}' does not say which side or on what; say 'left of' or 'right of' (or on, in, down):"
                 f" put X left of Y, put X right of Y, put X on Y, put X in Y, put X down; got '{text}'")
+        if m is None and tidy(text).endswith(" back"):  # "put the wine back": where it was is not said
+            thing = _bare(rest.removesuffix(" back"))
+            raise LanguageError(f"'put ... back' needs where: put {thing} on Y, put {thing} in Y or put {thing} down"
+                                f" (e.g. 'put the {thing} back on the table'); got '{text}'")
         if m is None:
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
@@ -559,6 +565,9 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                            obj(m.group(2), "target"), parse_amount(m.group(3)))
     if verb == "wait":
         return Instruction("wait", amount=parse_duration(rest))
+    if verb in ("stir", "chop") and re.search(r" for \d", rest):  # "stir it for 2 minutes": two instructions
+        thing, duration = re.split(r" for (?=\d)", rest, maxsplit=1)
+        raise LanguageError(f"'{verb}' takes no time of its own; send '{verb} {thing}', then 'wait {duration}'")
     if verb in ("stir", "chop"):  # "chop the mushrooms with the knife", "cut the shallots into small pieces"
         rest = re.sub(r" (?:with|using) (?:the |a |your )?(?:knife|spoon|wooden spoon)$| (?:into|in) (?:small |little |"
                       r"tiny |thin |fine )?(?:pieces|bits|slices|chunks|cubes)$| (?:up|finely|well|thoroughly)$", "", rest)

@@ -249,3 +249,23 @@ def test_another_is_not_the_one_named_last_and_a_kind_out_of_reach_says_to_move_
         parse("pick up another plate", lex, it="plate 4", it_object="plate 4", focus=((), ("plate 4",), ()))
     with pytest.raises(LanguageError, match="could be plate 1"):  # where to go is still asked, not 'move first'
         parse("move to the plate", lex, focus=((), (), ()))
+
+
+@settings(max_examples=60, deadline=None)
+@given(kitchen_pour(), st.sampled_from(["the", "", "a"]))
+def test_a_pour_that_names_only_the_amount_pours_what_the_robot_holds(case, article):
+    lex, src, dst, n, unit, spoken = case
+    named_last = dst if dst in lex.objects else None  # "go to the pan" named the pan; the held thing still pours
+    assert parse(f"pour {WORDS[n]} {spoken} into {article} {dst}", lex, it=dst, it_object=named_last,
+                 holding=(src,)).text == f"pour {src} into {dst} {n} {unit}"
+    assert parse(f"pour it into the {dst} {n} {unit}", lex, it=dst, it_object=named_last, holding=(src,)).text \
+        == f"pour {src} into {dst} {n} {unit}"
+
+
+def test_stir_for_a_while_and_put_back_without_where_are_refused_saying_what_to_send():
+    lex = WORLDS["risotto"].lexicon()
+    with pytest.raises(LanguageError, match=r"send 'stir it', then 'wait 2 minutes'"):
+        parse("stir it for 2 minutes", lex, it="sauce pan")
+    with pytest.raises(LanguageError, match=r"'put \.\.\. back' needs where: put wine on Y"):
+        parse("put the wine back", lex)
+    assert parse("stir the risotto", lex).text == "stir sauce pan"
