@@ -394,6 +394,22 @@ class LinkServer:
             self._state.put(_encode(msg, StatePublication))
         return msg
 
+    def camera_watched(self) -> bool:
+        """Whether anyone subscribes to the camera now (Zenoh's matching status of its publisher)."""
+        try:
+            return bool(self._camera.matching_status.matching)
+        except Exception:  # a closed publisher: nobody can watch
+            return False
+
+    def on_camera_watched(self, listener: Callable[[bool], None]) -> None:
+        """Call `listener(watched)` (in a Zenoh thread) whenever the first viewer arrives or the last leaves."""
+        def changed(status) -> None:
+            try:
+                listener(bool(status.matching))
+            except Exception:  # a listener's bug must not kill Zenoh's thread
+                log.warning("a camera-watch listener failed", exc_info=True)
+        self._camera_watch = self._camera.declare_matching_listener(changed)
+
     def publish_camera(self, image: bytes, encoding: str = "image/png", taken: float | None = None) -> None:
         """One camera frame (PNG or JPEG bytes); dropped rather than queued when the network is slow.
         The attachment is when it was taken (Unix seconds, big-endian float64), so viewers know its age."""
@@ -421,7 +437,9 @@ class LinkServer:
         for pending in waiting:  # callers still waiting get an answer; a claimed one is its decider's to answer
             if pending.claim():
                 pending.answer(Verdict.reject("the daemon is shutting down"))
-        for entity in (self._token, *self._queryables, self._feedback, self._state, self._camera):
+        watch = getattr(self, "_camera_watch", None)
+        for entity in (self._token, *self._queryables, *([watch] if watch else []), self._feedback, self._state,
+                       self._camera):
             try:
                 entity.undeclare()
             except Exception:

@@ -91,7 +91,7 @@ class Daemon:
         self.state_due = False
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
-        self.frames = Frames(scenario, self._publish_frame, enabled=camera)
+        self.frames = Frames(scenario, self._publish_frame, enabled=camera, watched=lambda: self.link.camera_watched())
         self.faults = LibraryFaults(self)
         self._signals = None
         self.starts: dict[str | None, collections.deque] = {}  # demonstration start times per instructor
@@ -104,6 +104,7 @@ class Daemon:
         self.link = LinkServer(robot, zenoh_config, submit=self.inbox.submit, verdict_timeout=VERDICT_TIMEOUT,
                                queries=with_pull({name: self.inbox.asker(name) for name in PAGE_QUERIES},
                                                  lambda: self.fleet))
+        self.link.on_camera_watched(self.frames.viewer_changed)
         self.fleet = FleetQueryables(self.link._session, robot, self.inbox.asker("fleet"), library=library,
                                      scenario=scenario.name, feedback=self.feedback)
         self.publish_state()

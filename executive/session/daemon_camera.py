@@ -4,6 +4,11 @@ Frames render in a child process (`hw.camera.CameraProcess`); the main thread on
 (~1 ms) and decides when: while something moves at least every CAMERA_PERIOD, after the world
 changed its looks (a step ended, an undo, a fresh world) soon, and otherwise every
 CAMERA_IDLE_PERIOD so that a page that just opened gets one.
+
+Only while someone watches (a subscriber to l3d/<robot>/camera, told by Zenoh's matching status):
+a frame takes the renderer 25-90 ms of a core, and on a 2-core machine rendering frames nobody
+sees after every step slowed the commands' verdicts (measured with bench/link.py). A viewer who
+arrives gets a frame at the next loop turn (at most ~50 ms later).
 """
 
 from __future__ import annotations
@@ -26,9 +31,11 @@ Publish = Callable[[bytes, float], None]
 
 
 class Frames:
-    def __init__(self, scenario: Scenario, publish: Publish, *, enabled: bool) -> None:
+    def __init__(self, scenario: Scenario, publish: Publish, *, enabled: bool,
+                 watched: Callable[[], bool] = lambda: True) -> None:
         self.camera = HeadCamera()  # the viewer's pan; the frames themselves render in a child process
         self.enabled = enabled
+        self.watched = watched  # whether anyone subscribes to the frames now
         self._publish = publish
         self.renderer = CameraProcess(scenario, self._on_frame) if enabled else None
         self.due = True
@@ -57,8 +64,15 @@ class Frames:
         if not self.enabled:
             return
         since = time.perf_counter() - self._last
-        if moved and since >= CAMERA_PERIOD or self.due and since >= CAMERA_MIN_GAP or since >= CAMERA_IDLE_PERIOD:
+        if (moved and since >= CAMERA_PERIOD or self.due and since >= CAMERA_MIN_GAP or since >= CAMERA_IDLE_PERIOD) \
+                and self.watched():
             self.publish(world)
+
+    def viewer_changed(self, watched: bool) -> None:
+        """Zenoh's thread: a first viewer wants a frame now, not at the next idle period."""
+        if watched:
+            self.due = True
+            self._last = 0.0
 
     def _on_frame(self, png: bytes, taken: float, seconds: float) -> None:  # the camera's reader thread
         self.times.append(seconds)
