@@ -27,6 +27,7 @@ import os
 import sys
 import threading
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -89,6 +90,9 @@ class Daemon:
         self._last_state = 0.0
         self._last_running: str | None = None
         self.state_due = False
+        #: what a command's handler leaves for after its verdict (cues the caller does not wait for):
+        #: run by `process` once the reply is on its way, so the verdict never waits for them
+        self.after_verdict: list[Callable[[], None]] = []
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
         self.frames = Frames(scenario, self._publish_frame, enabled=camera, watched=lambda: self.link.camera_watched())
@@ -248,7 +252,11 @@ class Daemon:
             verdict = Verdict.reject(f"internal error while handling the {slot.kind}: {type(exc).__name__}: {exc}")
         finally:
             self.faults.in_command = None
-        slot.answer(verdict)  # the reply leaves now; logging and the state publication come after it
+        later, self.after_verdict = self.after_verdict, []
+        slot.answer(verdict)  # the reply leaves now; the cues that can wait, logging and the state come after it
+        if verdict.ok:  # a refused or failed handler's leftovers describe something that did not happen
+            for cue in later:
+                cue()
         if commands_log.isEnabledFor(logging.INFO):
             commands_log.info("%s", command_line(slot.kind, slot.request, verdict, self.scenario.lexicon()))
         if TRACE:

@@ -60,7 +60,8 @@ def on_instruction(d: Daemon, req: InstructionRequest) -> Verdict:
     if result.status == Outcome.RUNNING:
         d.current_ref = ref
         d.last_progress = time.perf_counter()
-        d.feedback("progress", ref, session.progress() or f"running: {result.text}", {"instruction": result.text})
+        d.after_verdict.append(lambda: d.feedback("progress", ref, session.progress() or f"running: {result.text}",
+                                                  {"instruction": result.text}))
     else:
         d.report(ref, result)
     return Verdict.accept(ref)

@@ -59,6 +59,8 @@ class _Running:
     """The instruction in progress: what it is, where it started, and who chose it."""
 
     instruction: Instruction
+    #: the State when it began; None until the first poll perceives it (nothing moves in between, and
+    #: the verdict should not wait for a reading only the step's record needs)
     before: object
     started: float
     sim0: float
@@ -167,7 +169,8 @@ class TeachingSession:
         if text.strip().lower() == "undo":
             return self.undo()
         self.measures.instructions += 1
-        before = perceive(self.world)
+        # a noisy perception draws from the world's generator, so it keeps its place in the sequence
+        before = perceive(self.world) if self.world.noise.misdetection > 0 else None
         started, sim0 = time.time(), self.world.sim_time
         if CALL_RE.match(text.strip()):
             return self.select(text.strip(), _counted=True)
@@ -216,6 +219,8 @@ class TeachingSession:
             return None
         if self._current.snapshot is None:  # before anything moves: what undo and resume go back to
             self._current.snapshot = self.world.snapshot()
+        if self._current.before is None:
+            self._current.before = perceive(self.world)
         self.runner.tick()
         result = self._ended()
         if result is not None and self._selected is not None:
@@ -362,8 +367,9 @@ class TeachingSession:
                 parent: str | None = None) -> CommandResult:
         if chosen_by == "instructor":
             self.measures.bad += 1
+        state = (before if before is not None else perceive(self.world)).to_dict()  # a refusal moved nothing
         step = Step(index=len(self.steps), instruction=text, chosen_by=chosen_by, instructor=self.instructor,
-                    result="refused", reason=reason, state_before=before.to_dict(), state_after=before.to_dict(),
+                    result="refused", reason=reason, state_before=state, state_after=state,
                     wall_time=time.time() - started, started_at=started, parent=parent)
         self._store(step)
         return CommandResult(text, "refused", reason, step)
