@@ -300,10 +300,20 @@ def _verb_candidates(allowed: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
                                                         key=lambda v: -len(v)))
 
 
+@functools.lru_cache(maxsize=64)
+def _verbs_by_words(allowed: tuple[str, ...]) -> tuple[tuple[int, frozenset[str]], ...]:
+    """The same spellings grouped by their number of words, most words first: a text's first n words
+    are joined once per n, not once per spelling (on every instruction's critical path)."""
+    counts = sorted({n for _, n in _verb_candidates(allowed)}, reverse=True)
+    return tuple((n, frozenset(c for c, k in _verb_candidates(allowed) if k == n)) for n in counts)
+
+
 def _split_verb(text: str, allowed: tuple[str, ...]) -> tuple[str, str]:
     words = text.split(" ")
-    for cand, n in _verb_candidates(tuple(allowed)):
-        if " ".join(words[:n]) == cand:
+    # longest first, as _verb_candidates orders them: a prefix of more words is the longer spelling
+    for n, spellings in _verbs_by_words(tuple(allowed)):
+        cand = " ".join(words[:n])
+        if len(words) >= n and cand in spellings:
             verb = VERB_SYNONYMS.get(cand, cand)
             if verb not in allowed:
                 raise LanguageError(
@@ -420,7 +430,9 @@ def tidy(text: str) -> str:
     """Case, runs of spaces, trailing punctuation and a polite 'please' do not matter."""
     t = normalise(text)
     for _ in range(3):
-        t = _TRAILING.sub("", _PLEASE.sub("", t)).strip()
+        before, t = t, _TRAILING.sub("", _PLEASE.sub("", t)).strip()
+        if t == before:
+            break
     return t
 
 
@@ -581,6 +593,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
 def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
     """Refuse two instructions in one sentence ("take the disk and put it on the peg"), saying how to
     send them: each is one step the robot carries out and the instructor sees acknowledged."""
+    if " and " not in t and " then " not in t:
+        return
     joined = [(t.find(n), t.find(n) + len(n)) for n in lex.lower_names() if re.search(r"\b(?:and|then)\b", n) and n in t]
     for m in re.finditer(r",? (?:and then|and|then) ", t):
         if any(a <= m.start() and m.end() <= b for a, b in joined):
