@@ -174,6 +174,11 @@ class Lexicon:
         return {r.lower(): fixtures for r, fixtures in self.rooms}
 
     @functools.cached_property
+    def _reads(self) -> dict[str, tuple[str, str]]:
+        """Instruction text → (verb, rest), filled by `_read`."""
+        return {}
+
+    @functools.cached_property
     def _sizes(self) -> dict[str, float]:
         return dict(self.sizes)
 
@@ -458,6 +463,28 @@ def _bare(name: str) -> str:
     return " ".join(words)
 
 
+def _read(text: str, lex: Lexicon) -> tuple[str, str]:
+    """(verb, the rest) of an instruction's text: the wording's part of parsing, which depends on the
+    text and the world's lexicon only, so it is done once per distinct text (instructors repeat
+    themselves: 'move to the left peg' comes back all session long). What the rest names is resolved
+    per call (pronouns and focus change)."""
+    hit = lex._reads.get(text)
+    if hit is not None:
+        return hit
+    t = tidy(text)
+    if not t:
+        raise LanguageError(f"'{text}' is not an instruction; an instruction starts with a verb: " + ", ".join(VERBS))
+    t = _amounts_in_words(t)
+    for pattern, replacement in _REPHRASE:
+        t = pattern.sub(replacement, t)
+    _one_at_a_time(text, t, lex)
+    hit = _split_verb(t, lex.verbs)
+    if len(lex._reads) >= 1024:  # a bound, not a policy: a long-lived daemon's vocabulary is far smaller
+        lex._reads.clear()
+    lex._reads[text] = hit
+    return hit
+
+
 def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
           it_fixture: str | None = None, holding: tuple[str, ...] = (),
           focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = ()) -> Instruction:
@@ -478,14 +505,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
-    t = tidy(text)
-    if not t:
-        raise LanguageError(f"'{text}' is not an instruction; an instruction starts with a verb: " + ", ".join(VERBS))
-    t = _amounts_in_words(t)
-    for pattern, replacement in _REPHRASE:
-        t = pattern.sub(replacement, t)
-    _one_at_a_time(text, t, lex)
-    verb, rest = _split_verb(t, lex.verbs)
+    verb, rest = _read(text, lex)
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
         if not name:

@@ -224,6 +224,8 @@ class Verdict(BaseModel):
 
     @classmethod
     def accept(cls, id: str) -> "Verdict":
+        if type(id) is str and id:  # the one shape of an accepted verdict: skip re-validating it (~15 us
+            return cls.model_construct(ok=True, id=id, error=None)  # on every command's critical path)
         return cls(ok=True, id=id, error=None)
 
     @classmethod
