@@ -5,7 +5,8 @@
 Rows: a raw zenoh-python query to a bare queryable in a second process (the floor); LinkServer's
 request->verdict round trip (parse + handler + JSON verdict); instruction->ack through a toy server
 whose handler enqueues and whose worker thread publishes the ack, as the daemon does; the real daemon
-(`executive run`): instruction->ack and interrupt->halt. Then the same floor and daemon row again
+(`executive run`): instruction->ack (also with the client watching the head camera, whose frames
+the daemon renders only while someone subscribes) and interrupt->halt. Then the same floor and daemon row again
 with the secure deployment `executive secure init` generates (TLS, usrpwd, access control; the
 client commands on its instructor key), each TLS row's ratio taken to the TLS floor.
 The servers are this file run with --serve raw|link. Takes ~1 min at --n 300 on 2 idle cores.
@@ -222,10 +223,15 @@ def daemon_client(command: str, deployment: Path | None = None):
 MOVES = ("move to left peg", "move to right peg")  # valid in any Hanoi state
 
 
-def bench_daemon_ack(command: str | None, n: int, warmup: int, deployment: Path | None = None) -> np.ndarray | None:
+def bench_daemon_ack(command: str | None, n: int, warmup: int, deployment: Path | None = None, *,
+                     watch_camera: bool = False) -> np.ndarray | None:
+    """With `watch_camera` the client also subscribes to the head camera, as an open page does: the
+    daemon then renders a frame after every step (it renders none while nobody watches)."""
     if not command:
         return None
     with daemon_client(command, deployment) as client:
+        if watch_camera:
+            client.listen("camera", lambda png, encoding, stamp: None, raw=True)
         assert client.demonstration("start", "hanoi", "bench")["ok"]
         moves = itertools.cycle(MOVES)
         fb = client.feedback()
@@ -300,6 +306,7 @@ def main(argv: list[str] | None = None) -> int:
     raw, raw_runs = bench_floor(args.n, args.warmup)
     verdicts, acks = bench_link(args.n, args.warmup)
     daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
+    daemon_watched = bench_daemon_ack(args.daemon, args.n, args.warmup, watch_camera=True)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
     raw_tls = daemon_tls = None
     tls_runs: list[float] = []
@@ -318,6 +325,7 @@ def main(argv: list[str] | None = None) -> int:
     print(row("LinkServer request -> verdict", verdicts, floor))
     print(row("LinkServer instruction -> ack (toy worker)", acks, floor))
     print(row("daemon instruction -> ack", daemon_ack, floor, "--daemon CMD"))
+    print(row("daemon instruction -> ack, camera watched", daemon_watched, floor, "--daemon CMD"))
     print(row("daemon interrupt -> halt (state paused)", daemon_halt, floor, "--daemon CMD"))
     if not args.no_tls:
         print(row("TLS: raw zenoh query -> reply (secure init)", raw_tls, tls_floor))
