@@ -27,7 +27,9 @@ class Slot:
     kind: str  # a command's name (link.keys.COMMANDS) or, with `query`, a data query's name
     request: object
     query: bool = False
-    done: threading.Event = field(default_factory=threading.Event)
+    #: set once answered; only a data query's callback waits on it (a command's Pending replies itself),
+    #: so a command goes without one (an Event is a Condition and two locks on every command's path)
+    done: threading.Event | None = None
     verdict: object = None  # a Verdict for a command, a dict for a query
     received: float = field(default_factory=time.perf_counter)
     pending: Pending | None = None  # a command's open query: answered from the main thread
@@ -40,7 +42,8 @@ class Slot:
         self.verdict = verdict
         if self.pending is not None:
             self.pending.answer(verdict)  # type: ignore[arg-type]
-        self.done.set()
+        if self.done is not None:
+            self.done.set()
 
 
 class Inbox:
@@ -55,7 +58,7 @@ class Inbox:
     def asker(self, name: str) -> Callable[[object], dict]:
         """A data query answered on the main thread (it reads the live world or the library)."""
         def answer(request):
-            slot = Slot(name, request, query=True)
+            slot = Slot(name, request, query=True, done=threading.Event())
             self._queue.put(slot)
             if not slot.done.wait(VERDICT_TIMEOUT):
                 return {"ok": False, "error": f"the daemon did not answer the {name} query within {VERDICT_TIMEOUT:.0f} s"}
