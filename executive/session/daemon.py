@@ -298,18 +298,25 @@ class Daemon:
             self.feedback("progress", self.current_ref, f"{result.text}: {session.running}",
                           {"instruction": session.running})
         elif result is not None:
-            self.report(self.current_ref, result)
-            if result.reason and result.reason.startswith("loop:"):  # a selected subtask would repeat forever
-                self.feedback("help", self.current_ref, result.reason,
-                              {"reason": Reason.LOOP, "options": [], "choices": [], "state": perceive(self.world).to_dict(),
-                               "diagram": result.text, "depth": 2})
-            self.current_ref = None
+            # Everything the step's end costs happens before its result is published: a script sends
+            # its next command the moment it sees `success`, and work left for after it (the state,
+            # the suggestions) delayed that command's verdict (measured: a bare query to the daemon
+            # took 0.50 ms right after a success, 0.27 ms idle). The state comes first, so a client
+            # that reads it on `success` already sees the step's end.
+            ref, self.current_ref = self.current_ref, None
+            offers, ranking = [], []
             if session is self.teach and result.status == Status.SUCCESS and result.step is not None:
                 offers = session.suggestions()
-                if offers:
-                    ranking = session.matcher.ranking() if isinstance(session.matcher, LiveMatcher) else []
-                    self.feedback("suggestions", None, suggestions_text(offers), {"suggestions": offers, "tasks": ranking})
+                if offers and isinstance(session.matcher, LiveMatcher):
+                    ranking = session.matcher.ranking()
             self.publish_state()
+            self.report(ref, result)
+            if result.reason and result.reason.startswith("loop:"):  # a selected subtask would repeat forever
+                self.feedback("help", ref, result.reason,
+                              {"reason": Reason.LOOP, "options": [], "choices": [], "state": perceive(self.world).to_dict(),
+                               "diagram": result.text, "depth": 2})
+            if offers:
+                self.feedback("suggestions", None, suggestions_text(offers), {"suggestions": offers, "tasks": ranking})
         elif now - self.last_progress >= PROGRESS_PERIOD:
             self.feedback("progress", self.current_ref, session.progress() or "running",
                           {"instruction": self.running_text()})
