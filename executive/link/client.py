@@ -38,7 +38,12 @@ class Subscription:
     def __init__(self, session: zenoh.Session, key: str) -> None:
         self.key = key
         self._queue: queue.Queue[Message] = queue.Queue()
-        self._sub = session.declare_subscriber(key, self._on_sample)
+        # Run in Zenoh's receiving thread itself (decode + enqueue never blocks), not in a Python thread
+        # of its own that has to be woken per sample: a command's `ack` is sent just before its verdict,
+        # and the woken thread often queued it only after the verdict had arrived, so a caller waiting
+        # for "verdict, then ack" waited for a second wake-up (measured: ack 0.41 -> 0.16 ms after it was
+        # sent, instruction -> ack 1.15 -> 1.03 ms, in bench/link.py's pattern).
+        self._sub = session.declare_subscriber(key, zenoh.handlers.Callback(self._on_sample, indirect=False))
 
     def _on_sample(self, sample: zenoh.Sample) -> None:
         try:
