@@ -8,7 +8,8 @@ classify the task; searched by `library search`), `:abort`, `:quit` control it. 
 completes verbs and the scenario's names. If the daemon goes away, the prompt says so at once
 (liveliness), not after a command's time-out.
 
-One-shot exit codes: 0 the instruction succeeded, 2 it was refused (not an instruction of this world, or
+One-shot, INSTRUCTION may also be one of those controls (`executive teach :start`, `… ":finish sorting"`), so
+a shell script can teach a whole demonstration. Exit codes: 0 the instruction succeeded, 2 it was refused (not an instruction of this world, or
 a precondition failed so nothing moved: the script is wrong), 4 it was accepted but failed while running.
 """
 
@@ -79,6 +80,8 @@ def run(args) -> int:
     lex = _lexicon(args.scenario)
     client = connect(args)
     try:
+        if args.instruction and args.instruction.strip().startswith(":"):
+            return _one_shot_control(client, args, lex)
         if args.instruction:
             verdict = send(client, "instruction", {"text": args.instruction, "instructor": args.instructor}, args.timeout)
             if not verdict["ok"]:
@@ -104,6 +107,60 @@ def current_initial(state: dict, lex) -> dict[str, str]:
                          f"{'it' if len(held) == 1 else 'them'} down first (a demonstration starts with every"
                          " object resting on a fixture), or :start in a fresh world")
     return {k: str(v) for k, v in objects.items()}
+
+
+def control(line: str, args, task: str | None, last_state: dict | None, lex) -> dict:
+    """The demonstration request a `:start [TASK]` / `:here [TASK]` / `:undo` / `:finish [WORDS]` / `:abort`
+    line stands for (at the prompt, or one-shot: `executive teach :start`); InputError if it is none.
+    Without a task name the daemon's scenario names it (as a demonstration `start` without `task` does)."""
+    action, _, rest = line[1:].partition(" ")
+    if action not in CONTROLS:
+        raise InputError(f"unknown command :{action}; valid: {' '.join(':' + c for c in CONTROLS)} :quit")
+    payload = {"action": "start" if action == "here" else action, "instructor": args.instructor}
+    if action in ("start", "here"):
+        if rest.strip() or task:
+            payload["task"] = rest.strip() or task
+        if action == "here":
+            if last_state is None:
+                raise InputError(":here needs the world as it is, and no state has arrived yet; send an instruction"
+                                 " first, or :start in a fresh world")
+            payload["initial"] = current_initial(last_state, lex)
+    elif action == "finish" and rest.strip():  # `:finish cooking, italian`: the task's keywords
+        payload["keywords"] = [w.strip() for w in rest.split(",")]
+    elif rest.strip():
+        raise InputError(f":{action} takes nothing after it (got {rest.strip()!r})")
+    return payload
+
+
+def control_note(payload: dict, line: str) -> str | None:
+    """What an accepted `:start` / `:here` did to the world, said once it is done."""
+    task = payload.get("task", "the scenario")
+    if line.startswith(":start"):
+        return (f"the world was reset to {task}'s start state for this demonstration"
+                " (:here starts one from the world as it is instead)")
+    if line.startswith(":here"):
+        return ("the demonstration starts from the world as it was: "
+                + ", ".join(f"{k} on {v}" for k, v in payload["initial"].items()))
+    return None
+
+
+def _one_shot_control(client, args, lex) -> int:
+    """`executive teach :start` (or :undo, :finish WORDS, :abort) from a shell script: one
+    demonstration control, then exit as an instruction does (0 done, 2 refused, 4 failed)."""
+    if args.instruction.strip().startswith(":here"):
+        raise InputError(":here works at the prompt (it starts from the world as the prompt last saw it);"
+                         " one-shot, `executive teach :start` begins a demonstration in a fresh world")
+    last_state = None
+    payload = control(args.instruction.strip(), args, args.task or args.scenario, last_state, lex)
+    verdict = send(client, "demonstration", payload, args.timeout)
+    if not verdict["ok"]:
+        print(f"executive teach: refused: {verdict['error']}", file=sys.stderr)
+        return EXIT_INPUT
+    final = wait_result(client, verdict["id"], max(args.timeout, 120.0))
+    note = control_note(payload, args.instruction.strip())
+    if note:
+        print(note)
+    return 0 if final["kind"] == "success" else EXIT_FAILED
 
 
 def _prompt(client, args, lex) -> int:
@@ -144,31 +201,9 @@ def _prompt(client, args, lex) -> int:
             continue
         try:
             if line.startswith(":"):
-                action, _, rest = line[1:].partition(" ")
-                if action not in CONTROLS:
-                    print(f"unknown command :{action}; valid: {' '.join(':' + c for c in CONTROLS)} :quit", file=sys.stderr)
-                    continue
-                payload = {"action": "start" if action == "here" else action, "instructor": args.instructor}
-                if action in ("start", "here"):
-                    if not (rest.strip() or task):
-                        print(f":{action} needs a task name (or give SCENARIO/--task)", file=sys.stderr)
-                        continue
-                    payload["task"] = rest.strip() or task
-                    if action == "here":
-                        if last_state is None:
-                            print(":here needs the world as it is, and no state has arrived yet; send an instruction"
-                                  " first, or :start in a fresh world", file=sys.stderr)
-                            continue
-                        payload["initial"] = current_initial(last_state, lex)
-                elif action == "finish" and rest.strip():  # `:finish cooking, italian`: the task's keywords
-                    payload["keywords"] = [w.strip() for w in rest.split(",")]
+                payload = control(line, args, task, last_state, lex)
                 verdict = send(client, "demonstration", payload, args.timeout)
-                if verdict["ok"] and action == "start":
-                    note = (f"the world was reset to {payload['task']}'s start state for this demonstration"
-                            " (:here starts one from the world as it is instead)")
-                elif verdict["ok"] and action == "here":
-                    note = ("the demonstration starts from the world as it was: "
-                            + ", ".join(f"{k} on {v}" for k, v in payload["initial"].items()))
+                note = control_note(payload, line) if verdict["ok"] else None
             else:
                 verdict = send(client, "instruction", {"text": line, "instructor": args.instructor}, args.timeout)
             if not verdict["ok"]:
