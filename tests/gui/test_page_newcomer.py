@@ -121,6 +121,20 @@ def test_a_demonstration_started_by_mistake_can_be_aborted(robot, browser):
     page.context.close()
 
 
+@pytest.mark.parametrize("name", ["p1/p2", "<b>p1</b>"])
+def test_a_name_that_cannot_be_used_is_refused_saying_what_can(robot, browser, name):
+    """Found: a name with '/' (or markup) was refused "... contains '/'; it is one key chunk (use ...)":
+    the protocol's key layout, on a page."""
+    _daemon, server = robot
+    page = new_page(browser, server.url)
+    page.get_by_role("textbox", name="Instructor").fill(name)
+    page.get_by_role("button", name="Start demonstration").click()
+    refusal = _log(page).locator("li", has_text="start a demonstration")
+    expect(refusal).to_contain_text("use letters, digits", timeout=T)
+    expect(refusal).not_to_contain_text("key chunk")
+    page.context.close()
+
+
 def test_a_pasted_page_of_text_is_refused_in_one_short_line(robot, browser):
     """Found: 3,000 characters pasted into the box came back as a log entry holding all of them twice, with
     the request validator's wording ('field 'text' is 3007 characters long ... valid fields: ...')."""
@@ -284,6 +298,41 @@ def test_every_world_says_what_the_task_is_and_what_the_robot_is_doing(tmp_path,
             expect(page.get_by_role("button", name=name, exact=True)).to_be_disabled()
         expect(page.get_by_role("button", name="Start demonstration")).to_be_enabled()
         assert page.evaluate("document.documentElement.scrollWidth <= document.documentElement.clientWidth")
+        page.context.close()
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()
+
+
+def test_the_builder_says_what_to_do_in_the_kitchen(tmp_path, browser):
+    """Found in the risotto world, at the start: 'turn on' explained that nothing fits with the first word
+    refused ("olive oil cannot be turned on or off") instead of what would make the stove fit ("the robot
+    must be at stove first"); 'wait' asked for "the amount"; and 'done' sent during a demonstration
+    succeeded without a word, though only Finished ends (and stores) the demonstration."""
+    from daemon_helpers import DaemonProcess
+    from gui_helpers import PageServer
+    daemon = DaemonProcess(tmp_path / "lib", "risotto", speed=0.0)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready(90)
+        page = new_page(browser, server.url, width=390, height=844)
+        page.get_by_role("textbox", name="Instructor").fill("cook1")
+        page.get_by_role("button", name="Start demonstration").click()
+        wait_log(page, lambda t: "started" in t)
+        note = page.locator("#choice-note")
+        page.get_by_role("button", name="turn on", exact=True).click()
+        expect(note).to_contain_text("stove: the robot must be at stove", timeout=T)
+        page.get_by_role("button", name="wait", exact=True).click()
+        expect(note).to_have_text("Choose the duration.", timeout=T)
+        page.get_by_role("button", name="done", exact=True).click()
+        expect(note).to_contain_text("Finished", timeout=T)
+        page.get_by_role("button", name="Send", exact=True).click()
+        expect(_log(page).locator("li", has_text="does not end the demonstration")).to_contain_text(
+            "press Finished", timeout=T)
+        expect(page.locator("#mode")).to_have_text("teaching (demonstration)")
         page.context.close()
     finally:
         if server is not None:

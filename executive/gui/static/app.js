@@ -109,6 +109,7 @@ const PLAIN = [
   [/send \{"action": "start"[^}]*\} first(?: \(got '[^']*'\))?/g, "press Start demonstration first"],
   [/run `executive learn ([^`]+)` first/g, "teach it first: press Start demonstration, instruct the robot until the task is done, then press Finished (the robot learns from it), then Run task"],
   [/send interrupt resume \(or stop\) first/g, "press Resume (or Stop) first"],
+  [/; it is one key chunk \(use /g, " (use "],
   [/send a correction \(l3d\/[^)]*\) or an interrupt instead/g, "answer its question with one of its options, or press Stop first"],
 ];
 function plainly(error) {
@@ -187,6 +188,18 @@ async function updateChoices() {
   renderBuilder();
 }
 
+/** Of the words refused for a slot, the one whose reason says most: a reason shared by many words
+ * ("olive oil cannot be turned on or off") is the rule, the odd one out ("the robot must be at stove
+ * first") is what to do. Reasons are compared with the word itself blanked out. */
+function tellingRefusal(refused) {
+  const entries = Object.entries(refused || {});
+  if (!entries.length) return [];
+  const shape = ([w, why]) => String(why).split(w).join("…");
+  const count = new Map();
+  for (const e of entries) count.set(shape(e), (count.get(shape(e)) || 0) + 1);
+  return entries.reduce((best, e) => (count.get(shape(e)) < count.get(shape(best)) ? e : best));
+}
+
 function builtText() {
   const a = page.builder.answer;
   return a ? a.text : "";
@@ -222,12 +235,14 @@ function renderBuilder() {
   if (a.complete) {
     note.textContent = a.slot ? `Ready: press Send, or choose ${a.before ? "'" + a.before + " …'" : "more"} (optional).`
       : "Ready: press Send.";
+    if (b.verb === "done" && page.teaching) note.textContent += " (This does not end the demonstration: Finished does.)";
   } else if (!a.choices.length) {
-    const [word, why] = Object.entries(a.refused)[0] || [];
+    const [word, why] = tellingRefusal(a.refused);
     note.textContent = `Nothing can follow '${a.text}' now${why ? ` (${word}: ${why})` : "."}`;
   } else {
-    note.textContent = `Choose the ${({ object: "object", ref: "place or reference", relation: "preposition",
-      amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
+    const duration = a.slot === "amount" && page.vocab && a.choices.every((c) => page.vocab.durations.includes(c));
+    note.textContent = `Choose the ${duration ? "duration" : ({ object: "object", ref: "place or reference",
+      relation: "preposition", amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
   }
 }
 
@@ -360,6 +375,9 @@ function onFeedback(msg, live) {
   if (msg.kind === "ack" && (data.correction || data.action === "stop")) hideHelp();
   if (msg.kind === "done") hideHelp();
   if (msg.kind === "ack" && data.instruction) hideSuggestions();
+  if (msg.kind === "success" && data.instruction === "done" && page.teaching) {
+    addEntry("note", "note", "'done' does not end the demonstration: press Finished to store it and let the robot learn from it");
+  }
   if (msg.kind === "success" && data.record) {
     if (/started$/.test(msg.text)) setDemoStatus(`Demonstration of ${data.task} in progress (world reset).`, true);
     else { setDemoStatus(msg.text, false); hideSuggestions(); refreshLibrary(); }
