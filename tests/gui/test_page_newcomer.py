@@ -212,7 +212,8 @@ def test_daemon_killed_and_started_again(tmp_path, browser):
 
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
-        expect(page.locator("#mode")).to_contain_text("not", timeout=T)  # not connected / not reachable
+        # the daemon is gone at once, its page server soon after (it stops when its daemon is gone)
+        expect(page.locator("#mode")).to_have_text("not connected to the page server", timeout=T)
         expect(page.get_by_role("button", name="Undo", exact=True)).to_be_disabled()
         # the last camera picture is not what the robot sees now: greyed, and labelled so
         expect(page.locator(".camera-frame")).to_have_class(re.compile("stale"), timeout=T)

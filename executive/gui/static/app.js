@@ -20,10 +20,10 @@ function connect() {
   page.ws = ws;
   ws.onopen = () => setConn("connected to the page server", "");
   ws.onclose = () => {
-    page.greeted = false;
+    page.greeted = page.alive = false;
     setConn("disconnected — reconnecting…", "down");
     unreachable("not connected to the page server");
-    for (const [, resolve] of page.pending) resolve({ ok: false, error: "the page lost its server connection" });
+    for (const [, resolve] of page.pending) resolve({ ok: false, error: "the page lost its server connection before the robot answered, so it may or may not have been done; the log and the robot panel show what the robot did once the page is connected again" });
     page.pending.clear();
     setTimeout(connect, 1000);
   };
@@ -120,6 +120,7 @@ function plainly(error) {
 
 function setConn(text, cls) { const c = $("conn"); c.textContent = text; c.className = `conn ${cls}`; }
 function setAlive(alive) {
+  page.alive = alive;
   setConn(alive ? `robot ${page.robot || ""} connected` : `robot ${page.robot || ""} not reachable`, alive ? "up" : "down");
 }
 
@@ -612,8 +613,11 @@ function showFrame(buf) {
   const url = URL.createObjectURL(blob);
   const img = $("camera");
   img.onload = () => {
-    $("camera-wait").hidden = true;
-    document.querySelector(".camera-frame").classList.remove("stale");
+    // a frame decoded after the connection went is still an old one: it keeps the label
+    if (page.greeted && page.alive) {
+      $("camera-wait").hidden = true;
+      document.querySelector(".camera-frame").classList.remove("stale");
+    }
     page.frames.push({ age: Date.now() / 1000 - taken, at: performance.now() });
     if (page.frames.length > 1000) page.frames.shift();
     if (frameUrl && frameUrl !== url) URL.revokeObjectURL(frameUrl);
