@@ -40,6 +40,11 @@ VERB_SYNONYMS: dict[str, str] = {
     "go near": "move to", "move towards": "move to", "go towards": "move to", "let go of": "put",
     "pour out": "pour", "wait for": "wait", "pour in": "pour",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
+    # how people say they are through (the Finished button), apostrophe or not
+    **{f"{who} {be} {word}": "done" for who, be in (("i", "am"), ("we", "are")) for word in ("done", "finished")},
+    **{f"{contracted} {word}": "done" for contracted in ("i'm", "im", "we're", "were") for word in ("done", "finished")},
+    "all finished": "done", "that is it": "done", "thats it": "done", "that's all": "done", "that is all": "done",
+    "we're through": "done", "i'm through": "done", "the end": "done",
 }
 
 #: words a person may put before a name; dropped when the name is not found with them

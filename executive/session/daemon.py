@@ -42,7 +42,7 @@ from executive.session.daemon_demonstration import DEMONSTRATION_QUOTA
 from executive.session.daemon_faults import COMMAND_STALL, LIBRARY_RETRY, LibraryFaults
 from executive.session.daemon_inbox import VERDICT_TIMEOUT, Inbox, Slot
 from executive.session.daemon_mode import Activity, Idle, Mode, Running, Teaching, mode_of
-from executive.session.daemon_queries import PAGE_QUERIES, QUERIES
+from executive.session.daemon_queries import FIELDS, PAGE_QUERIES, QUERIES
 from executive.session.execution import ExecutionSession
 from executive.session.offers import LiveMatcher, suggestions_text
 from executive.session.online import OnlineLearner
@@ -232,8 +232,13 @@ class Daemon:
         if TRACE:
             t0 = time.perf_counter()
         if slot.query:
+            if slot.request is not None and not isinstance(slot.request, dict):  # `5`, `[]`, `"x"`: not {} quietly
+                example = FIELDS[slot.kind][1] if slot.kind in FIELDS else "{}"
+                slot.answer({"ok": False, "error": f"the {slot.kind} query takes a JSON object such as {example}, got"
+                                                   f" {json.dumps(slot.request)[:40]}"})
+                return
             try:
-                answer = QUERIES[slot.kind](self, slot.request if isinstance(slot.request, dict) else {})
+                answer = QUERIES[slot.kind](self, slot.request or {})
             except Exception as exc:
                 log.exception("answering %s failed", slot.kind)
                 answer = {"ok": False, "error": f"internal error while answering {slot.kind}: {exc}"}

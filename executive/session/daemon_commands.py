@@ -14,14 +14,15 @@ from typing import TYPE_CHECKING
 
 from executive.language import parse_option
 from executive.link import Verdict
-from executive.link.messages import CorrectionRequest, ExecuteRequest, InstructionRequest, InterruptRequest
+from executive.link.messages import (CorrectionRequest, DemonstrationRequest, ExecuteRequest, InstructionRequest,
+                                     InterruptRequest)
 from executive.scenario import ScenarioError
 from executive.session.daemon_demonstration import not_owner, on_demonstration
 from executive.session.daemon_mode import Idle, Running, Teaching
 from executive.session.execution import ExecutionSession
 from executive.session.learning import NothingToLearn, load_policy, saver
 from executive.session.teaching import TeachingSession
-from executive.vocabulary import Outcome, Status
+from executive.vocabulary import DONE, Outcome, Status
 
 if TYPE_CHECKING:
     from executive.session.daemon import Daemon
@@ -51,6 +52,12 @@ def on_instruction(d: Daemon, req: InstructionRequest) -> Verdict:
         return refused
     session = session_for(d, req.instructor)
     result = session.begin(req.text)
+    if result.instruction is not None and result.instruction.verb == DONE:
+        # a newcomer types "done" or "I'm finished" instead of pressing Finished: the same finish
+        if session is d.teach:
+            return on_demonstration(d, DemonstrationRequest(action="finish", instructor=req.instructor))
+        return Verdict.reject(f"'{req.text}' finishes a demonstration, and none is open; to teach, start one"
+                              " first (demonstration start, the page's Start demonstration)")
     if result.status == Status.REFUSED:
         d.feedback("error", None, f"refused: {req.text}: {result.reason}",
                    {"instruction": req.text, "reason": result.reason, "bad": True})
@@ -136,7 +143,7 @@ def on_interrupt(d: Daemon, req: InterruptRequest) -> Verdict:
         d.feedback("ack", ref, "paused", {"action": "pause"})
     elif action == "resume":
         if not d.paused:
-            return Verdict.reject("not paused; nothing to resume")
+            return Verdict.reject("not paused; nothing to resume (resume follows an interrupt pause)")
         d.paused = False
         if run is not None:
             run.resume()
