@@ -310,7 +310,8 @@ def test_the_builder_says_what_to_do_in_the_kitchen(tmp_path, browser):
     """Found in the risotto world, at the start: 'turn on' explained that nothing fits with the first word
     refused ("olive oil cannot be turned on or off") instead of what would make the stove fit ("the robot
     must be at stove first"); 'wait' asked for "the amount"; and 'done' sent during a demonstration
-    succeeded without a word, though only Finished ends (and stores) the demonstration."""
+    succeeded without a word and finished nothing. The daemon now finishes the demonstration on 'done'
+    (as Finished does); the builder says so before Send, and the page leaves teaching after it."""
     from daemon_helpers import DaemonProcess
     from gui_helpers import PageServer
     daemon = DaemonProcess(tmp_path / "lib", "risotto", speed=0.0)
@@ -329,11 +330,11 @@ def test_the_builder_says_what_to_do_in_the_kitchen(tmp_path, browser):
         page.get_by_role("button", name="wait", exact=True).click()
         expect(note).to_have_text("Choose the duration.", timeout=T)
         page.get_by_role("button", name="done", exact=True).click()
-        expect(note).to_contain_text("Finished", timeout=T)
+        expect(note).to_contain_text("finishes the demonstration, as Finished does", timeout=T)
         page.get_by_role("button", name="Send", exact=True).click()
-        expect(_log(page).locator("li", has_text="does not end the demonstration")).to_contain_text(
-            "press Finished", timeout=T)
-        expect(page.locator("#mode")).to_have_text("teaching (demonstration)")
+        expect(page.locator("#demo-status")).to_contain_text("finished", timeout=T)
+        expect(page.locator("#mode")).to_have_text("idle", timeout=T)
+        expect(page.get_by_role("button", name="Start demonstration")).to_be_enabled(timeout=T)
         page.context.close()
     finally:
         if server is not None:

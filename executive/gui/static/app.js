@@ -236,7 +236,7 @@ function renderBuilder() {
   if (a.complete) {
     note.textContent = a.slot ? `Ready: press Send, or choose ${a.before ? "'" + a.before + " …'" : "more"} (optional).`
       : "Ready: press Send.";
-    if (b.verb === "done" && page.teaching) note.textContent += " (This does not end the demonstration: Finished does.)";
+    if (b.verb === "done" && page.teaching) note.textContent += " (This finishes the demonstration, as Finished does.)";
   } else if (!a.choices.length) {
     const [word, why] = tellingRefusal(a.refused);
     note.textContent = `Nothing can follow '${a.text}' now${why ? ` (${word}: ${why})` : "."}`;
@@ -376,9 +376,6 @@ function onFeedback(msg, live) {
   if (msg.kind === "ack" && (data.correction || data.action === "stop")) hideHelp();
   if (msg.kind === "done") hideHelp();
   if (msg.kind === "ack" && data.instruction) hideSuggestions();
-  if (msg.kind === "success" && data.instruction === "done" && page.teaching) {
-    addEntry("note", "note", "'done' does not end the demonstration: press Finished to store it and let the robot learn from it");
-  }
   if (msg.kind === "success" && data.record) {
     if (/started$/.test(msg.text)) setDemoStatus(`Demonstration of ${data.task} in progress (world reset).`, true);
     else { setDemoStatus(msg.text, false); hideSuggestions(); refreshLibrary(); }
