@@ -50,7 +50,8 @@ from executive.session.teaching import TeachingSession
 from executive.vocabulary import Outcome, Reason, Status
 
 __all__ = ["Daemon", "Mode", "DEMONSTRATION_QUOTA", "VERDICT_TIMEOUT", "LIBRARY_RETRY", "COMMAND_STALL",
-           "CAMERA_PERIOD", "CAMERA_MIN_GAP", "CAMERA_IDLE_PERIOD", "PROGRESS_PERIOD", "STATE_PERIOD"]
+           "CAMERA_PERIOD", "CAMERA_MIN_GAP", "CAMERA_IDLE_PERIOD", "PROGRESS_PERIOD", "STATE_PERIOD",
+           "VERDICT_HEAD_START"]
 
 log = logging.getLogger("executive.daemon")
 #: one line per command received (who, what, verdict): what the daemon's terminal shows by default
@@ -59,6 +60,12 @@ TRACE = bool(os.environ.get("EXECUTIVE_TRACE"))
 
 PROGRESS_PERIOD = 0.25  # s between progress cues while an instruction runs
 STATE_PERIOD = 0.1  # s between state publications while something moves
+#: s the main thread waits on the inbox after answering, before the cues that can wait (progress), the
+#: state and the robot's own work (the next tick's planning): the ack and the verdict are written to
+#: the socket by Zenoh's threads and read by the client's, and on a 2-core machine they waited for a
+#: CPU behind that work (bench/link.py, idle, 8 daemon pairs each: instruction -> ack 0.69 -> 0.60 ms,
+#: 8 of 8 pairs faster; at load ~7: 3.5 -> 1.0 ms). A command that comes meanwhile is taken at once.
+VERDICT_HEAD_START = 0.0003
 
 
 class Daemon:
@@ -91,8 +98,10 @@ class Daemon:
         self._last_running: str | None = None
         self.state_due = False
         #: what a command's handler leaves for after its verdict (cues the caller does not wait for):
-        #: run by `process` once the reply is on its way, so the verdict never waits for them
+        #: kept by `process` once the reply is on its way and run by `serve` after the verdicts' head
+        #: start, so the verdict never waits for them
         self.after_verdict: list[Callable[[], None]] = []
+        self._cues: list[Callable[[], None]] = []
         self._pace_wall = time.perf_counter()
         self._pace_sim = self.world.sim_time
         self.frames = Frames(scenario, self._publish_frame, enabled=camera, watched=lambda: self.link.camera_watched())
@@ -260,8 +269,7 @@ class Daemon:
         later, self.after_verdict = self.after_verdict, []
         slot.answer(verdict)  # the reply leaves now; the cues that can wait, logging and the state come after it
         if verdict.ok:  # a refused or failed handler's leftovers describe something that did not happen
-            for cue in later:
-                cue()
+            self._cues.extend(later)
         if commands_log.isEnabledFor(logging.INFO):
             commands_log.info("%s", command_line(slot.kind, slot.request, verdict, self.scenario.lexicon()))
         if TRACE:
@@ -344,13 +352,18 @@ class Daemon:
         while not self.stopping(signals=True):
             slot = self.inbox.get(timeout=self._pace(moved))
             if slot is not None:
-                self.process(slot)
-                while (slot := self.inbox.get_nowait()) is not None:  # answer everything already waiting first
-                    self.process(slot)
+                self._answer_waiting(slot)
+                # the verdicts' head start (once per turn: a flood of commands cannot hold off the tick);
+                # what came meanwhile is answered after the cues before it, so a cue never follows a
+                # later command's ack
+                slot = self.inbox.get(timeout=VERDICT_HEAD_START)
+                self._run_cues()
+                if slot is not None:
+                    self._answer_waiting(slot)
+                    self._run_cues()
             if self.faults.deferred:
                 self.faults.apply_deferred()
             if self.state_due:
-                time.sleep(0)  # let the Zenoh thread take the GIL and send the verdict first
                 self.state_due = False
                 self.publish_state()
             for msg in self.learner.poll():  # store what the background learner finished and announce it
@@ -364,6 +377,20 @@ class Daemon:
                     moved and time.perf_counter() - self._last_state >= STATE_PERIOD:
                 self.publish_state()
             self.frames.maybe_publish(self.world, moved)
+
+    def _answer_waiting(self, slot: Slot) -> None:
+        """Answer `slot` and everything already waiting behind it; a command's cues go out before the
+        next command is taken (the last one's wait for the head start)."""
+        while slot is not None:
+            self.process(slot)
+            slot = self.inbox.get_nowait()
+            if slot is not None:
+                self._run_cues()
+
+    def _run_cues(self) -> None:
+        cues, self._cues = self._cues, []
+        for cue in cues:
+            cue()
 
     def stop(self, *_args) -> None:
         self._stop.set()
