@@ -11,6 +11,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+import py_trees
+
 from executive.bt.tree import Runner
 from executive.decision.policy import Action, Frame, Policy, resolve
 from executive.hw.perception import perceive
@@ -228,8 +230,12 @@ class TeachingSession:
         return result
 
     def progress(self) -> str | None:
-        leaf = self.runner.step_node
-        return leaf.tip().feedback_message if leaf.tip() is not None else None
+        """What the running step's leaf says it is doing; None before its first tick, when the tip is
+        still the previous step's leaf with that one's final message ("success")."""
+        tip = self.runner.step_node.tip()
+        if tip is None or tip.status != py_trees.common.Status.RUNNING:
+            return None
+        return tip.feedback_message or None
 
     def _ended(self) -> CommandResult | None:
         if self._current is None or not self.runner.step_done():
