@@ -86,14 +86,15 @@ def tokenize(text: str) -> Token:
         call = parse_option(text)
         assert isinstance(call, SubtaskCall)
         return Token(("c", call.name, len(call.args)), tuple(call.args))
+    m = _ABSTRACT_AMOUNT.match(re.sub(r"\s+", " ", text.strip()))
+    if m is not None:
+        # an abstract pour whose amount is a parameter: `pour A into B C`; tried before parse, which reads
+        # a pour without an amount as pouring all, into a thing named 'B C'
+        return _with_amount(tokenize(m.group(1) + " all"), m.group(2))
     try:
         ins = parse(text)
     except LanguageError as exc:
-        m = _ABSTRACT_AMOUNT.match(re.sub(r"\s+", " ", text.strip()))
-        if m is None:
-            raise ValueError(f"not an instruction or subtask call: {text!r} ({exc})") from None
-        # an abstract pour whose amount is a parameter: `pour A into B C`
-        return _with_amount(tokenize(m.group(1) + " all"), m.group(2))
+        raise ValueError(f"not an instruction or subtask call: {text!r} ({exc})") from None
     obj, end = _restore_case(text, ins.obj)
     ref, _ = _restore_case(text, ins.ref, end)
     head = ("i", ins.verb, ins.relation, ins.amount, ins.gripper, obj is not None, ref is not None)

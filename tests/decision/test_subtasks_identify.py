@@ -78,3 +78,18 @@ def test_bad_demonstration_steps_are_refused_with_the_reason():
         find_subtasks([[({"a": "b"}, "")]])
     with pytest.raises(ValueError, match="not an instruction"):
         find_subtasks([[({"a": "b"}, "fly to the moon"), ({}, "done")]])
+
+
+@pytest.mark.parametrize("letters", [("A", "B", "C"), ("B", "C", "D"), ("A", "C", "B")])
+def test_regression_an_abstract_pour_keeps_its_amount_parameter(letters):
+    """`pour A into B C` (a subtask template whose amount is a parameter) was read as pouring all of A
+    into a thing named 'B C' once the language let a pour go without an amount, so risotto's
+    fetch_pour(A, B, C) was never found (tests/kitchen/test_risotto_learning.py failed)."""
+    a, b, c = letters
+    tok = tokenize(f"pour {a} into {b} {c}")
+    assert tok.args == (a, b, c)
+    assert tok.names == (a, b)  # the amount names nothing
+    assert tok.text == f"pour {a} into {b} {c}"
+    concrete = tokenize("pour olive oil into sauce pan 2 tbsp")
+    assert concrete.args == ("olive oil", "sauce pan", "2 tbsp") and concrete.head == tok.head
+    assert tokenize("pour sauce pan into bowl").args == ("sauce pan", "bowl", "all")
