@@ -56,6 +56,11 @@ PRONOUNS = ("it", "them", "this one", "that one", "everything", "it all", "all o
 SIZE_WORDS = {"small": "min", "smallest": "min", "smaller": "min", "little": "min", "tiny": "min",
               "big": "max", "biggest": "max", "bigger": "max", "large": "max", "largest": "max", "larger": "max",
               "middle": "mid", "medium": "mid", "mid-sized": "mid", "medium-sized": "mid", "middle-sized": "mid"}
+#: colour words a person may say before a kind ("the teal box"): never dropped as a mere adjective
+COLOUR_WORDS = frozenset("red green blue yellow purple orange pink brown black white grey silver gold teal turquoise "
+                         "cyan magenta violet beige cream olive navy maroon lime indigo".split())
+COLOUR_SYNONYMS = {"gray": "grey", "golden": "gold", "lilac": "purple",
+                   "aqua": "turquoise", "cyan": "turquoise"}
 #: verbs whose object is a fixture they work (so "it" is the fixture named last)
 FIXTURE_VERBS = ("turn on", "turn off", "open", "close")
 
@@ -150,6 +155,8 @@ class Lexicon:
     sizes: frozenset[tuple[str, float]] = field(default_factory=frozenset)
     #: (room, the fixtures in it): a room is no place to move to, but the refusal can name what is in it
     rooms: frozenset[tuple[str, tuple[str, ...]]] = field(default_factory=frozenset)
+    #: (name, its colour's word): what "the white bin", "the red one" and "the yellow cup" go by
+    colours: frozenset[tuple[str, str]] = field(default_factory=frozenset)
 
     # Derived tables, made once per lexicon (cached_property writes the frozen instance's __dict__):
     # every instruction on the command's critical path looks names up here (measured: parse took
@@ -186,6 +193,59 @@ class Lexicon:
     @functools.cached_property
     def _sizes(self) -> dict[str, float]:
         return dict(self.sizes)
+
+    @functools.cached_property
+    def _colours(self) -> dict[str, str]:
+        return {n: c.lower() for n, c in self.colours}
+
+    @functools.cached_property
+    def _typo_words(self) -> tuple[str, ...]:
+        return tuple(w for w in self._name_words if len(w) >= 3 and w.isalpha())
+
+    def _typo(self, word: str) -> str | None:
+        """The one word of the world's names that `word` is a slip of the keyboard for ("turqoise" →
+        "turquoise"); None for a word names have, a short or non-alphabetic word, or no single close one."""
+        if len(word) < 3 or not word.isalpha() or word in self._name_words or word in ARTICLES:
+            return None
+        close = difflib.get_close_matches(word, self._typo_words, n=2, cutoff=0.8)
+        if len(close) == 1 or len(close) == 2 and difflib.SequenceMatcher(None, word, close[0]).ratio() > \
+                difflib.SequenceMatcher(None, word, close[1]).ratio():
+            return close[0]
+        return None
+
+    def is_colour(self, word: str) -> bool:
+        """A colour word, the world's own or an everyday one ("teal" names no box but is no filler word)."""
+        word = COLOUR_SYNONYMS.get(word, word)
+        return word in COLOUR_WORDS or any(word in c.split(" ") for c in self._colours.values())
+
+    def by_colour(self, word: str, movable: bool = False) -> tuple[str, ...] | None:
+        """The names "the white bin", "the red one", "the yellow cups" mean: those of the kind (any thing for
+        "one") whose colour has that word; None when the words start with no colour or name no kind.
+        A colour nothing of the kind has is refused, saying the kind's colours."""
+        words = " ".join(word.lower().split()).split(" ")
+        if len(words) < 2 or not self.is_colour(words[0]):
+            return None
+        colour, kind = COLOUR_SYNONYMS.get(words[0], words[0]), " ".join(words[1:])
+        pool = self.lower_names(movable)
+        if kind in ("one", "ones", "thing", "things"):
+            members: tuple[str, ...] = tuple(sorted(n for n in pool.values() if n in self._colours))
+        else:
+            named = pool.get(kind) or pool.get(self._everyday(kind).lower())  # "the black stove": one thing
+            kind = kind if named else KIND_SYNONYMS.get(kind, kind)
+            members = (named,) if named else (self.kind_of(kind, movable) or self.kind_of(kind.removesuffix("s"), movable))
+        if not members:
+            return None
+        hits = tuple(n for n in members if colour in self._colours.get(n, "").split(" "))
+        if not hits:
+            said = "one" if kind in ("one", "ones", "thing", "things") else kind
+            by = {}
+            for n in members:
+                if n in self._colours:
+                    by.setdefault(self._colours[n], []).append(n)
+            known = "; ".join(f"{', '.join(ns)} {'is' if len(ns) == 1 else 'are'} {c}" for c, ns in by.items())
+            raise LanguageError(f"there is no {colour} {said} here" + (f"; {known}" if known else "")
+                                + f"; say which, e.g. '{members[0]}'", list(members))
+        return hits
 
     def lower_names(self, movable: bool = False) -> dict[str, str]:
         """Lower-cased name → the scenario's spelling, of the objects (`movable`) or of every name."""
@@ -234,7 +294,8 @@ class Lexicon:
         if order is None or not kind:
             return None
         sizes = self._sizes
-        ranked = sorted((sizes[n], n) for n in self.kind_of(kind, movable=True) if n in sizes)
+        members = tuple(sorted(sizes)) if kind in ("one", "ones", "thing") else self.kind_of(kind, movable=True)
+        ranked = sorted((sizes[n], n) for n in members if n in sizes)  # "the biggest one": of every object
         if len(ranked) < 2 or len({v for v, _ in ranked}) != len(ranked):
             return None
         if order == "mid":
@@ -272,19 +333,35 @@ class Lexicon:
             elif number.isdigit() and head:  # "fork 2", "mat 1", "silverware 3": the kind's name with that number
                 kind = KIND_SYNONYMS.get(head, head)
                 numbered = [n for n in self.kind_of(kind) if n.endswith(" " + number)]
+                lettered = sorted(self.kind_of(kind))
+                if not numbered and lettered and all(re.fullmatch(r".* [a-z]", n.lower()) for n in lettered) \
+                        and 1 <= int(number) <= len(lettered):  # "the first bin", "bin 2": bins A and B
+                    numbered = [lettered[int(number) - 1]]
                 if len(numbered) == 1:
                     add(numbered[0].lower())
+        for text in list(out):
+            words = text.split(" ")
+            if words[-1] in ("one", "ones") and len(words) > 1:  # "the red one", "the green ones"
+                add(" ".join(words[:-1]))
+            if len(words) == 2 and f"{words[1]} {words[0]}" in names:  # "the A bin": bin A
+                add(f"{words[1]} {words[0]}")
         words_of_names = self._name_words
         for text in list(out):
             first, _, rest = text.partition(" ")
-            if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS:
-                add(rest)  # "the wooden spoon": a word no name has, before one that is
+            if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS \
+                    and not self.is_colour(first) and self._typo(first) is None:
+                add(rest)  # "the wooden spoon": a word no name has, before one that is (not a colour or a typo
+                # of a name's word: "the teal box", "the turqoise box" are no box in focus)
         for text in list(out):
             for word in CONTAINER_WORDS:
                 if text.startswith(word + " of "):
                     add(_bare(text[len(word) + 4:]))
                 elif text.endswith(" " + word):
                     add(text[: -len(word) - 1])
+        for text in list(out):
+            for plural in (text + "s", text + "es"):  # "the mushroom", "a shallot": the world names them plural
+                if plural in names:
+                    add(plural)
         return tuple(out)
 
     def _everyday(self, name: str) -> str:
@@ -645,7 +722,10 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     sized = lex.by_size(name)
     if sized is not None:
         return sized
-    candidates = lex.kind_of(name, movable)
+    coloured = lex.by_colour(name, movable)
+    if coloured is not None and len(coloured) == 1:
+        return coloured[0]
+    candidates = coloured or lex.kind_of(name, movable)
     if len(candidates) < 2:
         return None
     tiers = (focus() if callable(focus) else focus) if focus else ()

@@ -103,6 +103,11 @@ class _Shaped(_Strict):
         return v
 
 
+def _colour_word(colour: Colour) -> str | None:
+    """The name of a named colour (what a person calls a body by: "the white bin"), None for an RGBA of no name."""
+    return next((name for name, rgba in NAMED_COLOURS.items() if rgba == colour), None)
+
+
 def _colour(value: object) -> Colour:
     if isinstance(value, str):
         if value not in NAMED_COLOURS:
@@ -394,6 +399,8 @@ class Scenario(_Strict):
             lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
                           verbs=verbs, subtasks=frozenset(subtasks),
                           sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects),
+                          colours=frozenset((b.name, _colour_word(b.colour)) for b in [*self.objects, *self.fixtures]
+                                            if _colour_word(b.colour)),
                           rooms=frozenset((r.name, tuple(sorted(f.name for f in self.fixtures if f.room == r.name
                                                                 and f.kind != "wall"))) for r in self.rooms))
             if len(cache) < 64:  # subtask sets grow with the library; a few are live at once
