@@ -39,6 +39,8 @@ VERB_SYNONYMS: dict[str, str] = {
     "light": "turn on", "shut off": "turn off", "shut": "close", "go over to": "move to", "come to": "move to",
     "go near": "move to", "move towards": "move to", "go towards": "move to", "let go of": "put",
     "pour out": "pour", "wait for": "wait", "pour in": "pour",
+    "go into": "move to", "go in to": "move to", "go inside": "move to", "enter": "move to", "go over": "move to",
+    "bring": "pick up", "carry": "pick up", "take up": "pick up",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
     # how people say they are through (the Finished button), apostrophe or not
     **{f"{who} {be} {word}": "done" for who, be in (("i", "am"), ("we", "are")) for word in ("done", "finished")},
@@ -73,6 +75,7 @@ RELATION_SYNONYMS: dict[str, str] = {
     "to the right side of": "right of", "on the left side of": "left of", "on the right side of": "right of",
     "left side of": "left of", "right side of": "right of", "at the left of": "left of", "at the right of": "right of",
     "in the middle of": "on", "in the centre of": "on", "in the center of": "on", "on the middle of": "on",
+    "at": "on",  # put the plate at placemat 1
 }
 #: relation words that name no side; a `put` with one is refused saying which relations there are
 SIDELESS = ("next to", "beside", "besides", "by", "near", "alongside", "close to", "behind", "in front of", "under",
@@ -155,6 +158,8 @@ class Lexicon:
     sizes: frozenset[tuple[str, float]] = field(default_factory=frozenset)
     #: (room, the fixtures in it): a room is no place to move to, but the refusal can name what is in it
     rooms: frozenset[tuple[str, tuple[str, ...]]] = field(default_factory=frozenset)
+    #: the fixtures things go `in` (bins, a sink, a refrigerator), for the steps a refusal spells out
+    insides: frozenset[str] = field(default_factory=frozenset)
     #: (name, its colour's word): what "the white bin", "the red one" and "the yellow cup" go by
     colours: frozenset[tuple[str, str]] = field(default_factory=frozenset)
 
@@ -449,7 +454,14 @@ def amount_value(amount: str) -> tuple[float, str] | None:
     return float(qty), unit
 
 
+_DURATION_SUM = re.compile(r"^(?:for )?(\d+) ?(?:mins?|minutes?),? (?:and )?(\d+) ?(?:s|secs?|seconds?)\.?$")
+
+
 def parse_duration(text: str) -> str:
+    both = _DURATION_SUM.match(normalise(text))
+    if both:  # wait 1 min 30 s: one duration
+        seconds = int(both.group(1)) * 60 + int(both.group(2))
+        return f"{seconds // 60} min" if seconds % 60 == 0 else f"{seconds} s"
     m = _DURATION_RE.match(normalise(text))
     if not m:
         raise LanguageError(f"invalid duration '{text}'; valid durations: {VALID_DURATIONS_TEXT}")
@@ -467,10 +479,24 @@ def _num(text: str) -> str:
 
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
-_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay),?\s+|,?\s+please$")
+_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|right|next|so|robot|hey robot|great|good|"
+                     r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
+                     r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
+                     r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx)$")
+#: quotation marks around a word ("bin \"A\"", ‘the cup’): they do not matter
+_QUOTES = re.compile(r"[\"“”‘’`]|(?<![a-z])'|'(?![a-z])")
 #: phrasal orders → the canonical order (pattern on tidied text, replacement)
 _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
     (r"^pick (?!up\b)(.+?) up\b(.*)$", r"pick up \1\2"),  # pick the cup up (with …)
+    (r"^pick (?!up\b)(?=\S)", r"pick up "),  # pick the blue box (the 'up' left out)
+    (r"^(?:take|get|lift|pick up|grab|pick) out (.+?)(?: (?:of|from) \S.*)?$", r"pick up \1"),  # take out the box
+    (r"^(pick up|take|get|lift|grab|grasp) (.+?) (?:out of|out from|from|off of|off) (?:the |a |your )?\S.*$",
+     r"\1 \2"),  # pick up the red box from bin A: where it is does not change which it is
+    (r"^remove (.+?)(?: (?:from|out of|off) \S.*)?$", r"pick up \1"),  # remove the red box from bin A
+    (r"^give (.+?) (?:a |another |one more )?(?:good |quick )?stir$", r"stir \1"),  # give it a stir
+    (r"^(?:let (?:it|them|that|the \S+(?: \S+)?) )?(?:cook|simmer|boil|rest|sit|heat)(?: up)?(?: for)? (\d.*|an? .*)$",
+     r"wait \1"),  # let it cook for 5 minutes
+    (r"^(stir|chop)$", r"\1 it"),  # "stir": what was named last (the pan just moved to)
     (r"^put back (.+)$", r"put \1"),  # put back the oil on the shelf
     (r"^put (.+?) back( (?:on|onto|in|into|inside|on top of|down)\b.*)?$", r"put \1\2"),  # put the oil back on …
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
@@ -515,8 +541,8 @@ def _amounts_in_words(t: str) -> str:
 
 def tidy(text: str) -> str:
     """Case, runs of spaces, trailing punctuation and a polite 'please' do not matter."""
-    t = normalise(text)
-    for _ in range(3):
+    t = normalise(_QUOTES.sub("", text))
+    for _ in range(4):
         before, t = t, _TRAILING.sub("", _PLEASE.sub("", t)).strip()
         if t == before:
             break
@@ -560,6 +586,10 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
     _one_at_a_time(text, t, lex)
+    _moving_a_thing(text, t, lex)
+    if re.match(r"^add\b", t):  # "add the rice", "add salt": where to is not said (an add with it is a pour by now)
+        raise LanguageError(f"'{text}' does not say where to add it: say 'add X to Y' (e.g. 'add the rice to the"
+                            f" sauce pan'), which the robot does as 'pour X into Y all'")
     hit = _split_verb(t, lex.verbs)
     if len(lex._reads) >= 1024:  # a bound, not a policy: a long-lived daemon's vocabulary is far smaller
         lex._reads.clear()
@@ -709,6 +739,44 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
         if verb in ("pick up", "move to") and lex.names:  # "get a cup and a fork": two things, one at a time
             raise LanguageError(f"'{text}' names two things; the robot takes one per instruction: send '{first}',"
                                 f" then '{said} {second}'")
+
+
+_MOVING = re.compile(r"^(?:move|bring|carry|take|transfer|shift|drag|slide|get|put away) (.+?) (?:over |back |across )?"
+                     r"(?:to|into|onto|in to|on to|inside|towards|toward) (.+)$")
+
+
+def _moving_a_thing(text: str, t: str, lex: Lexicon) -> None:
+    """Refuse "move the red box to bin A" ("bring the cup to placemat 1", "take it over to the table") spelling
+    out the instructions it takes, one at a time: the robot carries a thing as a pick up and a put (with its
+    moves where the world needs them); read as one, it was "the verb 'move to' is not used in this world"."""
+    m = _MOVING.match(t)
+    if m is None or not lex.names or "pick up" not in lex.verbs or "put" not in lex.verbs:
+        return
+    thing, place = m.group(1), m.group(2)
+    if thing.split(" ")[0] in ("to", "over", "back", "up", "down"):
+        return  # "move over to the table", "go back to": a move, not a thing
+    said = _bare(thing)
+    try:
+        x = parse(f"pick up {thing}", lex).obj
+    except LanguageError:
+        if thing not in PRONOUNS and not any(lex.kind_of(sp, True) for sp in lex.spellings(said)):
+            return  # not a thing of this world: the usual refusal says what is valid
+        x = None  # "it", "the cup" (which one is for the instructor to say, or the focus to settle)
+    try:
+        y = parse(f"put {x or 'it'} on {place}", lex, it_object=x or next(iter(sorted(lex.objects)))).ref
+    except LanguageError:
+        return
+    if y is None or y == x:
+        return
+    rel = "in" if y in lex.insides else "on"
+    moves = "move to" in lex.verbs
+    pronoun = thing in PRONOUNS
+    what = x or (thing if pronoun else f"the {said}")
+    steps = ([f"move to {what}"] if moves and not pronoun else []) \
+        + [f"pick {what} up" if pronoun else f"pick up {what}"] + ([f"move to {y}"] if moves else []) \
+        + [f"put {what} {rel} {y}"]
+    raise LanguageError(f"'{text}' takes {len(steps)} instructions here; send them one at a time: "
+                        + ", then ".join(f"'{s}'" for s in steps), steps)
 
 
 def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...],

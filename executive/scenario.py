@@ -399,6 +399,7 @@ class Scenario(_Strict):
             lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
                           verbs=verbs, subtasks=frozenset(subtasks),
                           sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects),
+                          insides=frozenset(f.name for f in self.fixtures if "in" in f.accepts),
                           colours=frozenset((b.name, _colour_word(b.colour)) for b in [*self.objects, *self.fixtures]
                                             if _colour_word(b.colour)),
                           rooms=frozenset((r.name, tuple(sorted(f.name for f in self.fixtures if f.room == r.name
