@@ -205,6 +205,8 @@ def accepts(b: Bound) -> Verdict:
         spec, mine = world.objects[ref].spec, world.objects[b.obj].spec
         if b.relation == "on" and spec.flat_top:
             return carries(world, ref, b.obj)
+        if spec.flat_top:  # "put the bowl in the plate": a flat top takes things on it
+            return False, f"things go on {ref} (it has a flat top), not {b.relation} it: say 'put {b.object} on {ref}'"
         if spec.container and mine.container:
             return False, (f"{ref} is a container: to add what {b.object} holds, say"
                            f" 'pour {b.object} into {ref} all'")

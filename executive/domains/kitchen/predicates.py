@@ -60,10 +60,24 @@ def holding_knife(b: Bound) -> Verdict:
 
 @predicate
 def stirrable(b: Bound) -> Verdict:
+    """A pot or bowl food is cooked or mixed in; not an ingredient's own jar ("stir the rice" once the rice is
+    in the pan means the pan: the refusal names it, as the robot cannot tell a person's 'rice' from its jar)."""
     world = b.world
-    if b.object in world.objects and world.objects[b.obj].spec.container:
+    pots = _containers(world)
+    spec = world.objects[b.obj].spec if b.object in world.objects else None
+    if spec is not None and spec.container and (not spec.contents or not pots):
         return OK
-    return False, f"{b.object} is not something to stir; stir a container: {', '.join(_containers(world))}"
+    if spec is not None and spec.container:
+        food = list(spec.contents)
+        have = state(world).contents
+        where = [c for c in pots if any(have.get(c, {}).get(i, 0) > 0 for i in food)]
+        said = " and ".join(food)
+        if where:
+            return False, (f"the {said} {'is' if len(food) == 1 else 'are'} in the {where[0]} now: to stir {'it' if len(food) == 1 else 'them'},"
+                           f" say 'stir {where[0]}'")
+        return False, (f"{b.object} is where the {said} is kept, not something to stir; stir what it goes into:"
+                       f" {', '.join(pots)}")
+    return False, f"{b.object} is not something to stir; stir a container: {', '.join(pots)}"
 
 
 @predicate
