@@ -479,7 +479,7 @@ def _num(text: str) -> str:
 
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
-_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|right|next|so|robot|hey robot|great|good|"
+_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so|robot|hey robot|great|good|"
                      r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
                      r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
                      r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx)$")
@@ -590,7 +590,11 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     if re.match(r"^add\b", t):  # "add the rice", "add salt": where to is not said (an add with it is a pour by now)
         raise LanguageError(f"'{text}' does not say where to add it: say 'add X to Y' (e.g. 'add the rice to the"
                             f" sauce pan'), which the robot does as 'pour X into Y all'")
-    hit = _split_verb(t, lex.verbs)
+    try:
+        hit = _split_verb(t, lex.verbs)
+    except LanguageError:
+        _no_verb(text, t, lex)
+        raise
     if len(lex._reads) >= 1024:  # a bound, not a policy: a long-lived daemon's vocabulary is far smaller
         lex._reads.clear()
     lex._reads[text] = hit
@@ -637,7 +641,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
-            others = (it, it_object) if name.lower().startswith("another ") else ()  # not the one just used
+            # "another cup", "the other bin": not the one just used
+            others = (it, it_object, it_fixture) if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
             name = _bare(name)  # the scenario's own name wins over dropping an article
             if pool and name.lower() not in lex.lower_names():
                 room = lex._rooms.get(name.lower())
@@ -741,6 +746,23 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
                                 f" then '{said} {second}'")
 
 
+def _no_verb(text: str, t: str, lex: Lexicon) -> None:
+    """Refuse a sentence that only names a thing ("the turquoise box", "now the plate") saying to add a verb."""
+    if not lex.names or t.split(" ")[0] in VERB_SYNONYMS or t.split(" ")[0] in VERBS:
+        return
+    for verb in ("pick up", "move to"):
+        if verb in lex.verbs:
+            try:
+                thing = parse(f"{verb} {t}", lex).text[len(verb) + 1:]
+            except LanguageError:
+                continue
+            examples = [f"'{v} {thing}'" for v in ("move to", "pick up") if v in lex.verbs
+                        and (v == "move to" or thing in lex.objects)]
+            raise LanguageError(f"'{text}' names {thing} but says nothing to do with it; start with a verb, e.g. "
+                                f"{' or '.join(examples)} (verbs here: {', '.join(lex.verbs)})",
+                                [e.strip("'") for e in examples])
+
+
 _MOVING = re.compile(r"^(?:move|bring|carry|take|transfer|shift|drag|slide|get|put away) (.+?) (?:over |back |across )?"
                      r"(?:to|into|onto|in to|on to|inside|towards|toward) (.+)$")
 
@@ -800,6 +822,9 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     if skip_held or others:  # picking up: not what it holds; "another": not the one named last either
         tiers = tuple(tuple(n for n in tier if n not in (holding if skip_held else ()) and n not in others)
                       for tier in tiers)
+    rest = [n for n in candidates if n not in others]
+    if others and len(rest) == 1 and len(rest) < len(candidates):
+        return rest[0]  # "the other bin" of two, one of them just used
     meant = _in_focus(candidates, tiers, any_one)
     if meant is not None:
         return meant
