@@ -53,4 +53,9 @@ def plan_pick_up(b: Bound) -> Motion:
             continue
         b.gripper = f"{arm} gripper"
         return motion
+    support = world.support(b.obj)
+    fixture = world.fixtures.get(support)
+    if reasons and fixture is not None and fixture.spec.kind == "bin":  # a bin's slots are snug (place_motion)
+        raise Unreachable(f"{b.obj} sits snug in {support}: the fingers cannot reach down around it there"
+                          f" ({'; '.join(reasons)}); to take back the put that placed it there, send 'undo'")
     raise Unreachable("; ".join(reasons) or "no free gripper")
