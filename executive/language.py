@@ -63,6 +63,9 @@ COLOUR_WORDS = frozenset("red green blue yellow purple orange pink brown black w
                          "cyan magenta violet beige cream olive navy maroon lime indigo".split())
 COLOUR_SYNONYMS = {"gray": "grey", "golden": "gold", "lilac": "purple",
                    "aqua": "turquoise", "cyan": "turquoise"}
+#: side words → which end of a kind's fixtures, seen from the robot's home ("the left bin": the leftmost)
+SIDE_WORDS = {"left": "max", "leftmost": "max", "left-hand": "max", "left hand": "max",
+              "right": "min", "rightmost": "min", "right-hand": "min", "right hand": "min"}
 #: verbs whose object is a fixture they work (so "it" is the fixture named last)
 FIXTURE_VERBS = ("turn on", "turn off", "open", "close")
 
@@ -160,6 +163,8 @@ class Lexicon:
     rooms: frozenset[tuple[str, tuple[str, ...]]] = field(default_factory=frozenset)
     #: the fixtures things go `in` (bins, a sink, a refrigerator), for the steps a refusal spells out
     insides: frozenset[str] = field(default_factory=frozenset)
+    #: (fixture, how far left of the robot's home it stands, metres): what "the left bin" goes by
+    sides: frozenset[tuple[str, float]] = field(default_factory=frozenset)
     #: (name, its colour's word): what "the white bin", "the red one" and "the yellow cup" go by
     colours: frozenset[tuple[str, str]] = field(default_factory=frozenset)
 
@@ -307,6 +312,21 @@ class Lexicon:
             return ranked[1][1] if len(ranked) == 3 else None
         return ranked[0][1] if order == "min" else ranked[-1][1]
 
+    def by_side(self, word: str) -> str | None:
+        """The fixture "the left bin" / "the right-hand bin" names: of the kind's fixtures, the one furthest to
+        that side seen from the robot's home; None when the words say no side or the two ends tie."""
+        low = " ".join(word.lower().split())
+        side = next((w for w in sorted(SIDE_WORDS, key=len, reverse=True) if low.startswith(w + " ")), None)
+        if side is None:
+            return None
+        lateral = dict(self.sides)
+        ranked = sorted((lateral[n], n) for n in self.kind_of(low[len(side) + 1:]) if n in lateral)
+        if len(ranked) < 2 or abs(ranked[0][0] - ranked[-1][0]) < 0.05 or \
+                abs(ranked[-1][0] - ranked[-2][0]) < 0.05 and SIDE_WORDS[side] == "max" or \
+                abs(ranked[0][0] - ranked[1][0]) < 0.05 and SIDE_WORDS[side] == "min":
+            return None
+        return ranked[-1][1] if SIDE_WORDS[side] == "max" else ranked[0][1]
+
     def spellings(self, name: str) -> tuple[str, ...]:
         """What a person's words for a thing may be in the world's spelling, most literal first: the words as
         typed; with its number in digits ("placemat one", "plate1", "placemat #2", "the fourth cup" → "cup 4");
@@ -350,10 +370,14 @@ class Lexicon:
                 add(" ".join(words[:-1]))
             if len(words) == 2 and f"{words[1]} {words[0]}" in names:  # "the A bin": bin A
                 add(f"{words[1]} {words[0]}")
+            side = re.fullmatch(r"(.+?) (?:on|at|to) the (left|right)(?: hand)?(?: side)?(?: one)?", text)
+            if side:  # "the bin on the left": the left bin
+                add(f"{side.group(2)} {side.group(1)}")
         words_of_names = self._name_words
         for text in list(out):
             first, _, rest = text.partition(" ")
             if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS \
+                    and first not in SIDE_WORDS and first.split("-")[0] not in SIDE_WORDS \
                     and not self.is_colour(first) and self._typo(first) is None:
                 add(rest)  # "the wooden spoon": a word no name has, before one that is (not a colour or a typo
                 # of a name's word: "the teal box", "the turqoise box" are no box in focus)
@@ -812,6 +836,9 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     sized = lex.by_size(name)
     if sized is not None:
         return sized
+    sided = None if movable else lex.by_side(name)
+    if sided is not None:
+        return sided
     coloured = lex.by_colour(name, movable)
     if coloured is not None and len(coloured) == 1:
         return coloured[0]
