@@ -238,6 +238,8 @@ class Lexicon:
         colour, kind = COLOUR_SYNONYMS.get(words[0], words[0]), " ".join(words[1:])
         pool = self.lower_names(movable)
         if kind in ("one", "ones", "thing", "things"):
+            if words[0] in self._name_words:
+                return None  # "the white one" with a white wine: the name's word wins
             members: tuple[str, ...] = tuple(sorted(n for n in pool.values() if n in self._colours))
         else:
             named = pool.get(kind) or pool.get(self._everyday(kind).lower())  # "the black stove": one thing
@@ -295,7 +297,7 @@ class Lexicon:
         names = self.lower_names(movable)
         return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
 
-    def by_size(self, word: str) -> str | None:
+    def by_size(self, word: str, exclude: tuple[str, ...] = ()) -> str | None:
         """The object "the smallest disk", "the big bowl", "the middle disk" names: the one of the kind
         with the extreme (or, of exactly three, the middle) size; None when the words say no such thing
         or sizes tie."""
@@ -304,8 +306,11 @@ class Lexicon:
         if order is None or not kind:
             return None
         sizes = self._sizes
+        if kind in ("one", "ones", "thing") and adjective in self._name_words:
+            return None  # "the middle one" with a middle peg: the name's word wins
         members = tuple(sorted(sizes)) if kind in ("one", "ones", "thing") else self.kind_of(kind, movable=True)
-        ranked = sorted((sizes[n], n) for n in members if n in sizes)  # "the biggest one": of every object
+        # "the biggest one": of every object; `exclude`: not what the robot already holds when picking up
+        ranked = sorted((sizes[n], n) for n in members if n in sizes and n not in exclude)
         if len(ranked) < 2 or len({v for v, _ in ranked}) != len(ranked):
             return None
         if order == "mid":
@@ -833,7 +838,7 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
     `any_one` (the instructor said "a cup"): the first of the kind in the nearest tier that has any;
     `skip_held` (picking up): what the robot already holds is not what it is asked to pick up."""
-    sized = lex.by_size(name)
+    sized = lex.by_size(name, exclude=holding if skip_held else ())
     if sized is not None:
         return sized
     sided = None if movable else lex.by_side(name)

@@ -138,3 +138,23 @@ def test_a_slip_in_a_names_first_word_is_never_taken_for_another_thing(case, dat
     except LanguageError as err:
         return  # refused (naming the closest, as any unknown word)
     assert got.obj == name, f"'{slip} {rest}' was taken for {got.obj}"
+
+
+def test_a_names_own_word_before_one_wins_over_size_and_colour():
+    """'go to the middle one' in Hanoi is the middle peg, not the middle-sized disk; 'the white one' in the
+    risotto is the white wine, not one of the white jars (found replaying a Hanoi script after 'the biggest
+    one' learned to mean the biggest object)."""
+    hanoi = WORLDS["hanoi"].lexicon()
+    assert parse("go to the middle one", hanoi).text == "move to middle peg"
+    assert parse("pick up the biggest one", hanoi).text == "pick up red disk"
+    assert parse("pick up the white one", WORLDS["risotto"].lexicon()).text == "pick up white wine"
+
+
+@pytest.mark.parametrize("held", ["blue disk", "green disk", "red disk"])
+def test_the_smallest_or_biggest_to_pick_up_is_not_the_one_in_hand(held):
+    hanoi = WORLDS["hanoi"].lexicon()
+    sizes = sorted((v, n) for n, v in hanoi.sizes)
+    rest = [n for _, n in sizes if n != held]
+    for word, meant in (("smallest", rest[0]), ("biggest", rest[-1]), ("small", rest[0]), ("largest", rest[-1])):
+        for said in (f"pick up the {word} disk", f"pick up the {word} one"):
+            assert parse(said, hanoi, holding=(held,)).obj == meant, said
