@@ -508,7 +508,8 @@ def _num(text: str) -> str:
 
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
-_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so|robot|hey robot|great|good|"
+_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so|robot|great|good|"
+                     r"(?:hi|hello|hey|hiya|good morning|good afternoon)(?: there| robot| pr2)?|"
                      r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
                      r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
                      r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx)$")

@@ -18,6 +18,7 @@ from executive.scenario import load_scenario, scenario_names
 
 WORLDS = {name: load_scenario(name) for name in scenario_names()}
 PREFIXES = ("could you ", "can you ", "would you please ", "please ", "now ", "next, ", "ok ", "okay, now ",
+            "hi robot, ", "hello, ", "hey robot, can you ", "hi there, please ",
             "and then ", "i want you to ", "robot, ", "after that ", "then ", "")
 SUFFIXES = (" too", " as well", " please", ", thanks", " thank you", " again", " for me", "!", ".", "")
 
