@@ -86,12 +86,25 @@ def choppable(b: Bound) -> Verdict:
     if b.object in world.objects and world.objects[b.obj].spec.choppable:
         return OK
     names = [o.name for o in world.scenario.objects if o.choppable]
+    ready = [n for n in names if _on_a_board(world, n)]  # "chop it" at the board: what lies on it is meant
+    if len(ready) == 1:
+        return False, f"{b.object} is not something to chop; on the {_on_a_board(world, ready[0])} is {ready[0]}: say 'chop {ready[0]}'"
     return False, f"{b.object} is not something to chop; choppable: {', '.join(names)}"
+
+
+def _on_a_board(world: World, name: str) -> str | None:
+    """The board `name` rests on, if it is a movable object on one."""
+    if name not in world.objects or world.holder_of(name) is not None:
+        return None
+    where = world.support(name)
+    return where if where in world.fixtures and world.fixtures[where].spec.kind == "board" else None
 
 
 @predicate
 def on_cutting_board(b: Bound) -> Verdict:
     world = b.world
+    if b.obj not in world.objects:  # a fixture ("chop the cutting board"): choppable says why not
+        return False, f"{b.object} is not food on the cutting board"
     where = world.support(b.obj)
     if where in world.fixtures and world.fixtures[where].spec.kind == "board":
         return OK
