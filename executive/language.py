@@ -41,6 +41,7 @@ VERB_SYNONYMS: dict[str, str] = {
     "pour out": "pour", "wait for": "wait", "pour in": "pour",
     "go into": "move to", "go in to": "move to", "go inside": "move to", "enter": "move to", "go over": "move to",
     "bring": "pick up", "carry": "pick up", "take up": "pick up",
+    "tip": "pour", "tip in": "pour", "empty": "pour", "dump": "pour", "dump in": "pour", "splash": "pour",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
     # how people say they are through (the Finished button), apostrophe or not
     **{f"{who} {be} {word}": "done" for who, be in (("i", "am"), ("we", "are")) for word in ("done", "finished")},
@@ -510,6 +511,7 @@ def _num(text: str) -> str:
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
 _PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so|robot|great|good|"
                      r"(?:hi|hello|hey|hiya|good morning|good afternoon)(?: there| robot| pr2)?|"
+                     r"first|firstly|first of all|to start|to begin|to start with|"
                      r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
                      r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
                      r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx)$")
@@ -534,6 +536,9 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
     (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
     (r"^pour " + _AMOUNT_TAIL + r" (into|in|onto) (.+)$", r"pour it \2 \3 \1"),  # pour 1 cup into the pan (held)
+    # pour in 2 tbsp (the robot at the pan, holding the oil): what it holds into the thing named last
+    (r"^pour (?:it |some |them )?(?:in |out |in there |into it |in it )?" + _AMOUNT_TAIL
+     + r"(?: in| in there| in it| into it)?$", r"pour it all into it \1"),
 ))
 
 
@@ -615,6 +620,7 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     t = _amounts_in_words(t)
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
+    t = _going_to_get(text, t, lex)
     _one_at_a_time(text, t, lex)
     _moving_a_thing(text, t, lex)
     if re.match(r"^add\b", t):  # "add the rice", "add salt": where to is not said (an add with it is a pour by now)
@@ -767,7 +773,11 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
         if any(a <= m.start() and m.end() <= b for a, b in joined):
             continue  # inside a name ("salt and pepper", were a world to have one)
         first, second = t[:m.start()], t[m.end():]
-        if any(second == c or second.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))):
+        said_second = second
+        for pattern, replacement in _REPHRASE:  # "... and turn it on": the second in the canonical order
+            said_second = pattern.sub(replacement, said_second)
+        if any(s == c or s.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))
+               for s in (second, said_second)):
             raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
         said = next((c for c, _ in _verb_candidates(tuple(lex.verbs)) if first.startswith(c + " ")), None)
         verb = VERB_SYNONYMS.get(said, said) if said else None
@@ -795,6 +805,27 @@ def _no_verb(text: str, t: str, lex: Lexicon) -> None:
 
 _MOVING = re.compile(r"^(?:move|bring|carry|take|transfer|shift|drag|slide|get|put away) (.+?) (?:over |back |across )?"
                      r"(?:to|into|onto|in to|on to|inside|towards|toward) (.+)$")
+
+
+_GO_GET = re.compile(r"^(?:go|come|walk|run)(?: over)?(?: and| to)? (?:get|fetch|grab|take|pick up|bring) (.+)$")
+
+
+def _going_to_get(text: str, t: str, lex: Lexicon) -> str:
+    """"go get the olive oil", "go and grab the knife": in a world where the robot walks, that is a move and a pick
+    up, refused spelling them out; where everything is in reach (box sorting) it is the pick up."""
+    m = _GO_GET.match(t)
+    if m is None or not lex.names:
+        return t
+    if "move to" not in lex.verbs:
+        return f"pick up {m.group(1)}"
+    try:
+        x = parse(f"pick up {m.group(1)}", lex).obj
+    except LanguageError:
+        x = None
+    what = x or f"the {_bare(m.group(1))}"
+    steps = [f"move to {what}", f"pick up {what}"]
+    raise LanguageError(f"'{text}' takes 2 instructions here; send them one at a time: "
+                        + ", then ".join(f"'{s}'" for s in steps), steps)
 
 
 def _moving_a_thing(text: str, t: str, lex: Lexicon) -> None:
