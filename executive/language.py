@@ -788,8 +788,9 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
 
 def _no_verb(text: str, t: str, lex: Lexicon) -> None:
     """Refuse a sentence that only names a thing ("the turquoise box", "now the plate") saying to add a verb."""
-    if not lex.names or t.split(" ")[0] in VERB_SYNONYMS or t.split(" ")[0] in VERBS:
-        return
+    first = _bare(t).split(" ")[0]
+    if not lex.names or first not in lex._name_words and not lex.is_colour(first) and first not in SIZE_WORDS:
+        return  # "stri sauce pan": a mistyped verb before a name, which the verb's refusal names
     for verb in ("pick up", "move to"):
         if verb in lex.verbs:
             try:

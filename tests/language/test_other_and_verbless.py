@@ -59,3 +59,20 @@ def test_the_other_of_two_is_the_one_not_named_last(world, kind, a, b):
         else:
             got = parse(f"{verb} the other {kind}", lex, it=last, it_fixture=fixture, it_object=obj).obj
         assert got == other, (last, got)
+
+
+@pytest.mark.parametrize("world", sorted(WORLDS))
+def test_a_mistyped_verb_before_a_name_is_refused_naming_the_verb_it_was_meant_for(world):
+    sc = WORLDS[world]
+    lex = sc.lexicon()
+    name = sc.object_names[0]
+    for verb in sc.verbs:
+        if verb == "done" or len(verb) < 4:
+            continue
+        slip = verb[:-2] + verb[-1] + verb[-2]  # the last two letters swapped: "pick pu", "stri"
+        try:
+            got = parse(f"{slip} {name}", lex)
+        except LanguageError as err:  # refused: not as a verbless name, the verb's refusal names the verb
+            assert "says nothing to do with it" not in str(err), str(err)
+            continue
+        assert got.verb == verb and got.obj == name, (slip, got.text)  # read right despite the slip
