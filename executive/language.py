@@ -41,6 +41,7 @@ VERB_SYNONYMS: dict[str, str] = {
     "pour out": "pour", "wait for": "wait", "pour in": "pour",
     "go into": "move to", "go in to": "move to", "go inside": "move to", "enter": "move to", "go over": "move to",
     "bring": "pick up", "carry": "pick up", "take up": "pick up",
+    "toss": "put", "throw": "put", "chuck": "put", "stick": "put", "pop": "put",
     "tip": "pour", "tip in": "pour", "empty": "pour", "dump": "pour", "dump in": "pour", "splash": "pour",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
     # how people say they are through (the Finished button), apostrophe or not
@@ -514,7 +515,7 @@ _PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so
                      r"first|firstly|first of all|to start|to begin|to start with|"
                      r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
                      r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
-                     r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx)$")
+                     r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx|gently|carefully|slowly|quickly)$")
 #: quotation marks around a word ("bin \"A\"", ‘the cup’): they do not matter
 _QUOTES = re.compile(r"[\"“”‘’`]|(?<![a-z])'|'(?![a-z])")
 #: phrasal orders → the canonical order (pattern on tidied text, replacement)
@@ -620,6 +621,9 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     t = _amounts_in_words(t)
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
+    if re.match(r"^(?:undo|oops|whoops|take (?:that|it) back|revert|cancel that|scratch that)\b", t):  # "Undo.", "undo that", "oops" (the session takes exactly 'undo' before parsing)
+        raise LanguageError(f"'{text}': to take back the previous instruction, send just 'undo' (the Undo button)",
+                            ["undo"])
     t = _going_to_get(text, t, lex)
     _one_at_a_time(text, t, lex)
     _moving_a_thing(text, t, lex)
@@ -781,6 +785,11 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
             raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
         said = next((c for c, _ in _verb_candidates(tuple(lex.verbs)) if first.startswith(c + " ")), None)
         verb = VERB_SYNONYMS.get(said, said) if said else None
+        where = _split_relation(second, tuple(RELATION_SYNONYMS)) if verb == "put" else None
+        if where is not None and lex.names:  # "put the red box and the green box in bin A"
+            rel = where[1]
+            raise LanguageError(f"'{text}' names two things; the robot puts one per instruction: send"
+                                f" '{first} {rel} {where[2]}', then '{said} {where[0]} {rel} {where[2]}'")
         if verb in ("pick up", "move to") and lex.names:  # "get a cup and a fork": two things, one at a time
             raise LanguageError(f"'{text}' names two things; the robot takes one per instruction: send '{first}',"
                                 f" then '{said} {second}'")
@@ -800,7 +809,7 @@ def _no_verb(text: str, t: str, lex: Lexicon) -> None:
             examples = [f"'{v} {thing}'" for v in ("move to", "pick up") if v in lex.verbs
                         and (v == "move to" or thing in lex.objects)]
             raise LanguageError(f"'{text}' names {thing} but says nothing to do with it; start with a verb, e.g. "
-                                f"{' or '.join(examples)} (verbs here: {', '.join(lex.verbs)})",
+                                f"{' or '.join(examples)} (valid verbs: {', '.join(lex.verbs)})",
                                 [e.strip("'") for e in examples])
 
 

@@ -98,3 +98,22 @@ def test_the_kitchens_wording_of_time_stirring_and_adding():
     box = WORLDS["box_sorting"].lexicon()
     assert parse('put the red box into bin "A"', box).text == "put red box in bin A"
     assert parse("that's it, thanks", box).text == "done"
+
+
+@pytest.mark.parametrize("world", sorted(WORLDS))
+def test_two_things_put_at_once_and_taking_back_are_refused_saying_what_to_send(world):
+    sc = WORLDS[world]
+    lex = sc.lexicon()
+    a, b = sc.object_names[:2]
+    f = next(f for f in sc.fixtures if f.accepts)
+    rel = f.accepts[0]
+    with pytest.raises(LanguageError) as err:
+        parse(f"put the {a} and the {b} {rel} the {f.name}", lex)
+    sends = [s for s in str(err.value).split("'")[3::2]]  # the quoted instructions after the echo
+    assert [parse(s, lex).text for s in sends] == [f"put {a} {rel} {f.name}", f"put {b} {rel} {f.name}"], str(err.value)
+    for said in ("undo that", "Undo.", "undo please", "oops", "scratch that", "take that back"):
+        with pytest.raises(LanguageError) as err:
+            parse(said, lex)
+        assert err.value.suggestions == ["undo"], str(err.value)
+    for verb in ("toss", "throw"):
+        assert parse(f"{verb} the {a} {rel} the {f.name} gently", lex).text == f"put {a} {rel} {f.name}"
