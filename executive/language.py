@@ -683,6 +683,17 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
             # "another cup", "the other bin": not the one just used
             others = (it, it_object, it_fixture) if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            several = re.match(r"^(?:both(?: of)?(?: the)?|all(?: of)?(?: the)?|(?:the )?(?:"
+                               + "|".join(w for w in NUMBER_WORDS if NUMBER_WORDS[w] > 1) + r"|[2-9]|\d\d+))"
+                               r" (\S.*?s)$", name.lower())
+            if pool and movable and several and name.lower() not in lex.lower_names():
+                one = next((k for sp in lex.spellings(several.group(1)) for k in lex.kind_of(sp, True)), None)
+                if one is not None:  # "pick up two cups", "put both plates on the table": one per instruction
+                    kind = re.sub(r" \d+$", "", one)
+                    example = f"'{verb} {one}'" if verb == "pick up" else f"'{one}'"
+                    each = f", or '{verb} a {kind}' once for each" if verb == "pick up" and kind != one else ""
+                    raise LanguageError(f"'{name}' is several things; the robot takes one per instruction: say which,"
+                                        f" e.g. {example}{each}", [one])
             name = _bare(name)  # the scenario's own name wins over dropping an article
             if pool and name.lower() not in lex.lower_names():
                 room = lex._rooms.get(name.lower())

@@ -117,3 +117,23 @@ def test_two_things_put_at_once_and_taking_back_are_refused_saying_what_to_send(
         assert err.value.suggestions == ["undo"], str(err.value)
     for verb in ("toss", "throw"):
         assert parse(f"{verb} the {a} {rel} the {f.name} gently", lex).text == f"put {a} {rel} {f.name}"
+
+
+KINDS = [(w, k) for w in ("table_setting", "hanoi", "box_sorting")
+         for k in sorted({n.rsplit(" ", 1)[0] if n.rsplit(" ", 1)[-1].isdigit() else n.split(" ")[-1]
+                          for n in WORLDS[w].object_names})]
+
+
+@pytest.mark.parametrize("world, kind", KINDS)
+def test_several_things_at_once_are_refused_one_per_instruction(world, kind):
+    """'pick up two cups' was taken as one cup (the count word dropped, the plural made singular)."""
+    lex = WORLDS[world].lexicon()
+    members = lex.kind_of(kind, True)
+    if len(members) < 2:
+        pytest.skip("one of its kind")
+    plural = kind + ("es" if kind.endswith(("x", "s", "sh")) else "s")
+    for count in ("two", "both", "all the", "the 2", "three", "both of the"):
+        with pytest.raises(LanguageError) as err:
+            parse(f"pick up {count} {plural}", lex, focus=((), members, members))
+        assert "one per instruction" in str(err.value), str(err.value)
+        assert parse(f"pick up {err.value.suggestions[0]}", lex).obj in members
