@@ -39,6 +39,10 @@ VERB_SYNONYMS: dict[str, str] = {
     "light": "turn on", "shut off": "turn off", "shut": "close", "go over to": "move to", "come to": "move to",
     "go near": "move to", "move towards": "move to", "go towards": "move to", "let go of": "put",
     "pour out": "pour", "wait for": "wait", "pour in": "pour",
+    "go into": "move to", "go in to": "move to", "go inside": "move to", "enter": "move to", "go over": "move to",
+    "bring": "pick up", "carry": "pick up", "take up": "pick up",
+    "toss": "put", "throw": "put", "chuck": "put", "stick": "put", "pop": "put",
+    "tip": "pour", "tip in": "pour", "empty": "pour", "dump": "pour", "dump in": "pour", "splash": "pour",
     "finished": "done", "finish": "done", "all done": "done", "i am done": "done", "that's it": "done",
     # how people say they are through (the Finished button), apostrophe or not
     **{f"{who} {be} {word}": "done" for who, be in (("i", "am"), ("we", "are")) for word in ("done", "finished")},
@@ -56,6 +60,14 @@ PRONOUNS = ("it", "them", "this one", "that one", "everything", "it all", "all o
 SIZE_WORDS = {"small": "min", "smallest": "min", "smaller": "min", "little": "min", "tiny": "min",
               "big": "max", "biggest": "max", "bigger": "max", "large": "max", "largest": "max", "larger": "max",
               "middle": "mid", "medium": "mid", "mid-sized": "mid", "medium-sized": "mid", "middle-sized": "mid"}
+#: colour words a person may say before a kind ("the teal box"): never dropped as a mere adjective
+COLOUR_WORDS = frozenset("red green blue yellow purple orange pink brown black white grey silver gold teal turquoise "
+                         "cyan magenta violet beige cream olive navy maroon lime indigo".split())
+COLOUR_SYNONYMS = {"gray": "grey", "golden": "gold", "lilac": "purple",
+                   "aqua": "turquoise", "cyan": "turquoise"}
+#: side words → which end of a kind's fixtures, seen from the robot's home ("the left bin": the leftmost)
+SIDE_WORDS = {"left": "max", "leftmost": "max", "left-hand": "max", "left hand": "max",
+              "right": "min", "rightmost": "min", "right-hand": "min", "right hand": "min"}
 #: verbs whose object is a fixture they work (so "it" is the fixture named last)
 FIXTURE_VERBS = ("turn on", "turn off", "open", "close")
 
@@ -68,6 +80,7 @@ RELATION_SYNONYMS: dict[str, str] = {
     "to the right side of": "right of", "on the left side of": "left of", "on the right side of": "right of",
     "left side of": "left of", "right side of": "right of", "at the left of": "left of", "at the right of": "right of",
     "in the middle of": "on", "in the centre of": "on", "in the center of": "on", "on the middle of": "on",
+    "at": "on",  # put the plate at placemat 1
 }
 #: relation words that name no side; a `put` with one is refused saying which relations there are
 SIDELESS = ("next to", "beside", "besides", "by", "near", "alongside", "close to", "behind", "in front of", "under",
@@ -150,6 +163,12 @@ class Lexicon:
     sizes: frozenset[tuple[str, float]] = field(default_factory=frozenset)
     #: (room, the fixtures in it): a room is no place to move to, but the refusal can name what is in it
     rooms: frozenset[tuple[str, tuple[str, ...]]] = field(default_factory=frozenset)
+    #: the fixtures things go `in` (bins, a sink, a refrigerator), for the steps a refusal spells out
+    insides: frozenset[str] = field(default_factory=frozenset)
+    #: (fixture, how far left of the robot's home it stands, metres): what "the left bin" goes by
+    sides: frozenset[tuple[str, float]] = field(default_factory=frozenset)
+    #: (name, its colour's word): what "the white bin", "the red one" and "the yellow cup" go by
+    colours: frozenset[tuple[str, str]] = field(default_factory=frozenset)
 
     # Derived tables, made once per lexicon (cached_property writes the frozen instance's __dict__):
     # every instruction on the command's critical path looks names up here (measured: parse took
@@ -186,6 +205,61 @@ class Lexicon:
     @functools.cached_property
     def _sizes(self) -> dict[str, float]:
         return dict(self.sizes)
+
+    @functools.cached_property
+    def _colours(self) -> dict[str, str]:
+        return {n: c.lower() for n, c in self.colours}
+
+    @functools.cached_property
+    def _typo_words(self) -> tuple[str, ...]:
+        return tuple(w for w in self._name_words if len(w) >= 3 and w.isalpha())
+
+    def _typo(self, word: str) -> str | None:
+        """The one word of the world's names that `word` is a slip of the keyboard for ("turqoise" →
+        "turquoise"); None for a word names have, a short or non-alphabetic word, or no single close one."""
+        if len(word) < 3 or not word.isalpha() or word in self._name_words or word in ARTICLES:
+            return None
+        close = difflib.get_close_matches(word, self._typo_words, n=2, cutoff=0.8)
+        if len(close) == 1 or len(close) == 2 and difflib.SequenceMatcher(None, word, close[0]).ratio() > \
+                difflib.SequenceMatcher(None, word, close[1]).ratio():
+            return close[0]
+        return None
+
+    def is_colour(self, word: str) -> bool:
+        """A colour word, the world's own or an everyday one ("teal" names no box but is no filler word)."""
+        word = COLOUR_SYNONYMS.get(word, word)
+        return word in COLOUR_WORDS or any(word in c.split(" ") for c in self._colours.values())
+
+    def by_colour(self, word: str, movable: bool = False) -> tuple[str, ...] | None:
+        """The names "the white bin", "the red one", "the yellow cups" mean: those of the kind (any thing for
+        "one") whose colour has that word; None when the words start with no colour or name no kind.
+        A colour nothing of the kind has is refused, saying the kind's colours."""
+        words = " ".join(word.lower().split()).split(" ")
+        if len(words) < 2 or not self.is_colour(words[0]):
+            return None
+        colour, kind = COLOUR_SYNONYMS.get(words[0], words[0]), " ".join(words[1:])
+        pool = self.lower_names(movable)
+        if kind in ("one", "ones", "thing", "things"):
+            if words[0] in self._name_words:
+                return None  # "the white one" with a white wine: the name's word wins
+            members: tuple[str, ...] = tuple(sorted(n for n in pool.values() if n in self._colours))
+        else:
+            named = pool.get(kind) or pool.get(self._everyday(kind).lower())  # "the black stove": one thing
+            kind = kind if named else KIND_SYNONYMS.get(kind, kind)
+            members = (named,) if named else (self.kind_of(kind, movable) or self.kind_of(kind.removesuffix("s"), movable))
+        if not members:
+            return None
+        hits = tuple(n for n in members if colour in self._colours.get(n, "").split(" "))
+        if not hits:
+            said = "one" if kind in ("one", "ones", "thing", "things") else kind
+            by = {}
+            for n in members:
+                if n in self._colours:
+                    by.setdefault(self._colours[n], []).append(n)
+            known = "; ".join(f"{', '.join(ns)} {'is' if len(ns) == 1 else 'are'} {c}" for c, ns in by.items())
+            raise LanguageError(f"there is no {colour} {said} here" + (f"; {known}" if known else "")
+                                + f"; say which, e.g. '{members[0]}'", list(members))
+        return hits
 
     def lower_names(self, movable: bool = False) -> dict[str, str]:
         """Lower-cased name → the scenario's spelling, of the objects (`movable`) or of every name."""
@@ -225,7 +299,7 @@ class Lexicon:
         names = self.lower_names(movable)
         return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
 
-    def by_size(self, word: str) -> str | None:
+    def by_size(self, word: str, exclude: tuple[str, ...] = ()) -> str | None:
         """The object "the smallest disk", "the big bowl", "the middle disk" names: the one of the kind
         with the extreme (or, of exactly three, the middle) size; None when the words say no such thing
         or sizes tie."""
@@ -234,12 +308,31 @@ class Lexicon:
         if order is None or not kind:
             return None
         sizes = self._sizes
-        ranked = sorted((sizes[n], n) for n in self.kind_of(kind, movable=True) if n in sizes)
+        if kind in ("one", "ones", "thing") and adjective in self._name_words:
+            return None  # "the middle one" with a middle peg: the name's word wins
+        members = tuple(sorted(sizes)) if kind in ("one", "ones", "thing") else self.kind_of(kind, movable=True)
+        # "the biggest one": of every object; `exclude`: not what the robot already holds when picking up
+        ranked = sorted((sizes[n], n) for n in members if n in sizes and n not in exclude)
         if len(ranked) < 2 or len({v for v, _ in ranked}) != len(ranked):
             return None
         if order == "mid":
             return ranked[1][1] if len(ranked) == 3 else None
         return ranked[0][1] if order == "min" else ranked[-1][1]
+
+    def by_side(self, word: str) -> str | None:
+        """The fixture "the left bin" / "the right-hand bin" names: of the kind's fixtures, the one furthest to
+        that side seen from the robot's home; None when the words say no side or the two ends tie."""
+        low = " ".join(word.lower().split())
+        side = next((w for w in sorted(SIDE_WORDS, key=len, reverse=True) if low.startswith(w + " ")), None)
+        if side is None:
+            return None
+        lateral = dict(self.sides)
+        ranked = sorted((lateral[n], n) for n in self.kind_of(low[len(side) + 1:]) if n in lateral)
+        if len(ranked) < 2 or abs(ranked[0][0] - ranked[-1][0]) < 0.05 or \
+                abs(ranked[-1][0] - ranked[-2][0]) < 0.05 and SIDE_WORDS[side] == "max" or \
+                abs(ranked[0][0] - ranked[1][0]) < 0.05 and SIDE_WORDS[side] == "min":
+            return None
+        return ranked[-1][1] if SIDE_WORDS[side] == "max" else ranked[0][1]
 
     def spellings(self, name: str) -> tuple[str, ...]:
         """What a person's words for a thing may be in the world's spelling, most literal first: the words as
@@ -272,19 +365,39 @@ class Lexicon:
             elif number.isdigit() and head:  # "fork 2", "mat 1", "silverware 3": the kind's name with that number
                 kind = KIND_SYNONYMS.get(head, head)
                 numbered = [n for n in self.kind_of(kind) if n.endswith(" " + number)]
+                lettered = sorted(self.kind_of(kind))
+                if not numbered and lettered and all(re.fullmatch(r".* [a-z]", n.lower()) for n in lettered) \
+                        and 1 <= int(number) <= len(lettered):  # "the first bin", "bin 2": bins A and B
+                    numbered = [lettered[int(number) - 1]]
                 if len(numbered) == 1:
                     add(numbered[0].lower())
+        for text in list(out):
+            words = text.split(" ")
+            if words[-1] in ("one", "ones") and len(words) > 1:  # "the red one", "the green ones"
+                add(" ".join(words[:-1]))
+            if len(words) == 2 and f"{words[1]} {words[0]}" in names:  # "the A bin": bin A
+                add(f"{words[1]} {words[0]}")
+            side = re.fullmatch(r"(.+?) (?:on|at|to) the (left|right)(?: hand)?(?: side)?(?: one)?", text)
+            if side:  # "the bin on the left": the left bin
+                add(f"{side.group(2)} {side.group(1)}")
         words_of_names = self._name_words
         for text in list(out):
             first, _, rest = text.partition(" ")
-            if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS:
-                add(rest)  # "the wooden spoon": a word no name has, before one that is
+            if re.search(r"[a-z]", rest) and first not in words_of_names and first not in SIZE_WORDS \
+                    and first not in SIDE_WORDS and first.split("-")[0] not in SIDE_WORDS \
+                    and not self.is_colour(first) and self._typo(first) is None:
+                add(rest)  # "the wooden spoon": a word no name has, before one that is (not a colour or a typo
+                # of a name's word: "the teal box", "the turqoise box" are no box in focus)
         for text in list(out):
             for word in CONTAINER_WORDS:
                 if text.startswith(word + " of "):
                     add(_bare(text[len(word) + 4:]))
                 elif text.endswith(" " + word):
                     add(text[: -len(word) - 1])
+        for text in list(out):
+            for plural in (text + "s", text + "es"):  # "the mushroom", "a shallot": the world names them plural
+                if plural in names:
+                    add(plural)
         return tuple(out)
 
     def _everyday(self, name: str) -> str:
@@ -372,7 +485,14 @@ def amount_value(amount: str) -> tuple[float, str] | None:
     return float(qty), unit
 
 
+_DURATION_SUM = re.compile(r"^(?:for )?(\d+) ?(?:mins?|minutes?),? (?:and )?(\d+) ?(?:s|secs?|seconds?)\.?$")
+
+
 def parse_duration(text: str) -> str:
+    both = _DURATION_SUM.match(normalise(text))
+    if both:  # wait 1 min 30 s: one duration
+        seconds = int(both.group(1)) * 60 + int(both.group(2))
+        return f"{seconds // 60} min" if seconds % 60 == 0 else f"{seconds} s"
     m = _DURATION_RE.match(normalise(text))
     if not m:
         raise LanguageError(f"invalid duration '{text}'; valid durations: {VALID_DURATIONS_TEXT}")
@@ -390,10 +510,26 @@ def _num(text: str) -> str:
 
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
-_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay),?\s+|,?\s+please$")
+_PLEASE = re.compile(r"^(?:please|now|then|and|ok|okay|alright|all right|next|so|robot|great|good|"
+                     r"(?:hi|hello|hey|hiya|good morning|good afternoon)(?: there| robot| pr2)?|"
+                     r"first|firstly|first of all|to start|to begin|to start with|"
+                     r"(?:could|can|would|will) you(?: please)?|i (?:want|need|would like|'d like) you to|"
+                     r"(?:and )?after that|afterwards|finally|lastly|(?:and )?now),?\s+|"
+                     r",?\s+(?:please|too|as well|also|again|for me|thanks|thank you|thx|gently|carefully|slowly|quickly)$")
+#: quotation marks around a word ("bin \"A\"", ‘the cup’): they do not matter
+_QUOTES = re.compile(r"[\"“”‘’`]|(?<![a-z])'|'(?![a-z])")
 #: phrasal orders → the canonical order (pattern on tidied text, replacement)
 _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) for a, b in (
     (r"^pick (?!up\b)(.+?) up\b(.*)$", r"pick up \1\2"),  # pick the cup up (with …)
+    (r"^pick (?!up\b)(?=\S)", r"pick up "),  # pick the blue box (the 'up' left out)
+    (r"^(?:take|get|lift|pick up|grab|pick) out (.+?)(?: (?:of|from) \S.*)?$", r"pick up \1"),  # take out the box
+    (r"^(pick up|take|get|lift|grab|grasp) (.+?) (?:out of|out from|from|off of|off) (?:the |a |your )?\S.*$",
+     r"\1 \2"),  # pick up the red box from bin A: where it is does not change which it is
+    (r"^remove (.+?)(?: (?:from|out of|off) \S.*)?$", r"pick up \1"),  # remove the red box from bin A
+    (r"^give (.+?) (?:a |another |one more )?(?:good |quick )?stir$", r"stir \1"),  # give it a stir
+    (r"^(?:let (?:it|them|that|the \S+(?: \S+)?) )?(?:cook|simmer|boil|rest|sit|heat)(?: up)?(?: for)? (\d.*|an? .*)$",
+     r"wait \1"),  # let it cook for 5 minutes
+    (r"^(stir|chop)$", r"\1 it"),  # "stir": what was named last (the pan just moved to)
     (r"^put back (.+)$", r"put \1"),  # put back the oil on the shelf
     (r"^put (.+?) back( (?:on|onto|in|into|inside|on top of|down)\b.*)?$", r"put \1\2"),  # put the oil back on …
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
@@ -401,6 +537,9 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
     (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
     (r"^pour " + _AMOUNT_TAIL + r" (into|in|onto) (.+)$", r"pour it \2 \3 \1"),  # pour 1 cup into the pan (held)
+    # pour in 2 tbsp (the robot at the pan, holding the oil): what it holds into the thing named last
+    (r"^pour (?:it |some |them )?(?:in |out |in there |into it |in it )?" + _AMOUNT_TAIL
+     + r"(?: in| in there| in it| into it)?$", r"pour it all into it \1"),
 ))
 
 
@@ -438,8 +577,8 @@ def _amounts_in_words(t: str) -> str:
 
 def tidy(text: str) -> str:
     """Case, runs of spaces, trailing punctuation and a polite 'please' do not matter."""
-    t = normalise(text)
-    for _ in range(3):
+    t = normalise(_QUOTES.sub("", text))
+    for _ in range(4):
         before, t = t, _TRAILING.sub("", _PLEASE.sub("", t)).strip()
         if t == before:
             break
@@ -482,8 +621,20 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     t = _amounts_in_words(t)
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
+    if re.match(r"^(?:undo|oops|whoops|take (?:that|it) back|revert|cancel that|scratch that)\b", t):  # "Undo.", "undo that", "oops" (the session takes exactly 'undo' before parsing)
+        raise LanguageError(f"'{text}': to take back the previous instruction, send just 'undo' (the Undo button)",
+                            ["undo"])
+    t = _going_to_get(text, t, lex)
     _one_at_a_time(text, t, lex)
-    hit = _split_verb(t, lex.verbs)
+    _moving_a_thing(text, t, lex)
+    if re.match(r"^add\b", t):  # "add the rice", "add salt": where to is not said (an add with it is a pour by now)
+        raise LanguageError(f"'{text}' does not say where to add it: say 'add X to Y' (e.g. 'add the rice to the"
+                            f" sauce pan'), which the robot does as 'pour X into Y all'")
+    try:
+        hit = _split_verb(t, lex.verbs)
+    except LanguageError:
+        _no_verb(text, t, lex)
+        raise
     if len(lex._reads) >= 1024:  # a bound, not a policy: a long-lived daemon's vocabulary is far smaller
         lex._reads.clear()
     lex._reads[text] = hit
@@ -530,7 +681,19 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
-            others = (it, it_object) if name.lower().startswith("another ") else ()  # not the one just used
+            # "another cup", "the other bin": not the one just used
+            others = (it, it_object, it_fixture) if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            several = re.match(r"^(?:both(?: of)?(?: the)?|all(?: of)?(?: the)?|(?:the )?(?:"
+                               + "|".join(w for w in NUMBER_WORDS if NUMBER_WORDS[w] > 1) + r"|[2-9]|\d\d+))"
+                               r" (\S.*?s)$", name.lower())
+            if pool and movable and several and name.lower() not in lex.lower_names():
+                one = next((k for sp in lex.spellings(several.group(1)) for k in lex.kind_of(sp, True)), None)
+                if one is not None:  # "pick up two cups", "put both plates on the table": one per instruction
+                    kind = re.sub(r" \d+$", "", one)
+                    example = f"'{verb} {one}'" if verb == "pick up" else f"'{one}'"
+                    each = f", or '{verb} a {kind}' once for each" if verb == "pick up" and kind != one else ""
+                    raise LanguageError(f"'{name}' is several things; the robot takes one per instruction: say which,"
+                                        f" e.g. {example}{each}", [one])
             name = _bare(name)  # the scenario's own name wins over dropping an article
             if pool and name.lower() not in lex.lower_names():
                 room = lex._rooms.get(name.lower())
@@ -625,13 +788,99 @@ def _one_at_a_time(text: str, t: str, lex: Lexicon) -> None:
         if any(a <= m.start() and m.end() <= b for a, b in joined):
             continue  # inside a name ("salt and pepper", were a world to have one)
         first, second = t[:m.start()], t[m.end():]
-        if any(second == c or second.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))):
+        said_second = second
+        for pattern, replacement in _REPHRASE:  # "... and turn it on": the second in the canonical order
+            said_second = pattern.sub(replacement, said_second)
+        if any(s == c or s.startswith(c + " ") for c, _ in _verb_candidates(tuple(lex.verbs))
+               for s in (second, said_second)):
             raise LanguageError(f"'{text}' is two instructions; send one at a time: '{first}', then '{second}'")
         said = next((c for c, _ in _verb_candidates(tuple(lex.verbs)) if first.startswith(c + " ")), None)
         verb = VERB_SYNONYMS.get(said, said) if said else None
+        where = _split_relation(second, tuple(RELATION_SYNONYMS)) if verb == "put" else None
+        if where is not None and lex.names:  # "put the red box and the green box in bin A"
+            rel = where[1]
+            raise LanguageError(f"'{text}' names two things; the robot puts one per instruction: send"
+                                f" '{first} {rel} {where[2]}', then '{said} {where[0]} {rel} {where[2]}'")
         if verb in ("pick up", "move to") and lex.names:  # "get a cup and a fork": two things, one at a time
             raise LanguageError(f"'{text}' names two things; the robot takes one per instruction: send '{first}',"
                                 f" then '{said} {second}'")
+
+
+def _no_verb(text: str, t: str, lex: Lexicon) -> None:
+    """Refuse a sentence that only names a thing ("the turquoise box", "now the plate") saying to add a verb."""
+    first = _bare(t).split(" ")[0]
+    if not lex.names or first not in lex._name_words and not lex.is_colour(first) and first not in SIZE_WORDS:
+        return  # "stri sauce pan": a mistyped verb before a name, which the verb's refusal names
+    for verb in ("pick up", "move to"):
+        if verb in lex.verbs:
+            try:
+                thing = parse(f"{verb} {t}", lex).text[len(verb) + 1:]
+            except LanguageError:
+                continue
+            examples = [f"'{v} {thing}'" for v in ("move to", "pick up") if v in lex.verbs
+                        and (v == "move to" or thing in lex.objects)]
+            raise LanguageError(f"'{text}' names {thing} but says nothing to do with it; start with a verb, e.g. "
+                                f"{' or '.join(examples)} (valid verbs: {', '.join(lex.verbs)})",
+                                [e.strip("'") for e in examples])
+
+
+_MOVING = re.compile(r"^(?:move|bring|carry|take|transfer|shift|drag|slide|get|put away) (.+?) (?:over |back |across )?"
+                     r"(?:to|into|onto|in to|on to|inside|towards|toward) (.+)$")
+
+
+_GO_GET = re.compile(r"^(?:go|come|walk|run)(?: over)?(?: and| to)? (?:get|fetch|grab|take|pick up|bring) (.+)$")
+
+
+def _going_to_get(text: str, t: str, lex: Lexicon) -> str:
+    """"go get the olive oil", "go and grab the knife": in a world where the robot walks, that is a move and a pick
+    up, refused spelling them out; where everything is in reach (box sorting) it is the pick up."""
+    m = _GO_GET.match(t)
+    if m is None or not lex.names:
+        return t
+    if "move to" not in lex.verbs:
+        return f"pick up {m.group(1)}"
+    try:
+        x = parse(f"pick up {m.group(1)}", lex).obj
+    except LanguageError:
+        x = None
+    what = x or f"the {_bare(m.group(1))}"
+    steps = [f"move to {what}", f"pick up {what}"]
+    raise LanguageError(f"'{text}' takes 2 instructions here; send them one at a time: "
+                        + ", then ".join(f"'{s}'" for s in steps), steps)
+
+
+def _moving_a_thing(text: str, t: str, lex: Lexicon) -> None:
+    """Refuse "move the red box to bin A" ("bring the cup to placemat 1", "take it over to the table") spelling
+    out the instructions it takes, one at a time: the robot carries a thing as a pick up and a put (with its
+    moves where the world needs them); read as one, it was "the verb 'move to' is not used in this world"."""
+    m = _MOVING.match(t)
+    if m is None or not lex.names or "pick up" not in lex.verbs or "put" not in lex.verbs:
+        return
+    thing, place = m.group(1), m.group(2)
+    if thing.split(" ")[0] in ("to", "over", "back", "up", "down"):
+        return  # "move over to the table", "go back to": a move, not a thing
+    said = _bare(thing)
+    try:
+        x = parse(f"pick up {thing}", lex).obj
+    except LanguageError:
+        if thing not in PRONOUNS and not any(lex.kind_of(sp, True) for sp in lex.spellings(said)):
+            return  # not a thing of this world: the usual refusal says what is valid
+        x = None  # "it", "the cup" (which one is for the instructor to say, or the focus to settle)
+    try:
+        y = parse(f"put {x or 'it'} on {place}", lex, it_object=x or next(iter(sorted(lex.objects)))).ref
+    except LanguageError:
+        return
+    if y is None or y == x:
+        return
+    rel = "in" if y in lex.insides else "on"
+    moves = "move to" in lex.verbs
+    pronoun = thing in PRONOUNS
+    what = x or (thing if pronoun else f"the {said}")
+    steps = ([f"move to {what}"] if moves and not pronoun else []) \
+        + [f"pick {what} up" if pronoun else f"pick up {what}"] + ([f"move to {y}"] if moves else []) \
+        + [f"put {what} {rel} {y}"]
+    raise LanguageError(f"'{text}' takes {len(steps)} instructions here; send them one at a time: "
+                        + ", then ".join(f"'{s}'" for s in steps), steps)
 
 
 def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...],
@@ -642,16 +891,25 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
     `any_one` (the instructor said "a cup"): the first of the kind in the nearest tier that has any;
     `skip_held` (picking up): what the robot already holds is not what it is asked to pick up."""
-    sized = lex.by_size(name)
+    sized = lex.by_size(name, exclude=holding if skip_held else ())
     if sized is not None:
         return sized
-    candidates = lex.kind_of(name, movable)
+    sided = None if movable else lex.by_side(name)
+    if sided is not None:
+        return sided
+    coloured = lex.by_colour(name, movable)
+    if coloured is not None and len(coloured) == 1:
+        return coloured[0]
+    candidates = coloured or lex.kind_of(name, movable)
     if len(candidates) < 2:
         return None
     tiers = (focus() if callable(focus) else focus) if focus else ()
     if skip_held or others:  # picking up: not what it holds; "another": not the one named last either
         tiers = tuple(tuple(n for n in tier if n not in (holding if skip_held else ()) and n not in others)
                       for tier in tiers)
+    rest = [n for n in candidates if n not in others]
+    if others and len(rest) == 1 and len(rest) < len(candidates):
+        return rest[0]  # "the other bin" of two, one of them just used
     meant = _in_focus(candidates, tiers, any_one)
     if meant is not None:
         return meant
