@@ -278,6 +278,9 @@ class Lexicon:
         hit = by_lower.get(name.lower())
         if hit is not None:
             return hit
+        sized = self._sized_name(name, by_lower)
+        if sized is not None:
+            return sized
         if movable and name.lower() in self._fixtures_lower:
             raise LanguageError(
                 f"'{name}' is a fixture and cannot be the {role}; movable objects are: "
@@ -289,6 +292,24 @@ class Lexicon:
             f"unknown {role} '{name}'.{hint} Valid {'objects' if movable else 'names'}: "
             f"{', '.join(sorted(pool))}", closest)
 
+
+    def _sized_name(self, words: str, by_lower: dict[str, str]) -> str | None:
+        """'the small blue disk': a size word before a whole name is checked against the name's kind
+        ("blue disk" is the smallest "disk"): the name when it agrees or says nothing checkable (sizes
+        tie), a LanguageError naming the one the size word picks when it contradicts; None when the
+        words are not a size word and a name."""
+        adjective, _, rest = " ".join(words.lower().split()).partition(" ")
+        if adjective not in SIZE_WORDS or not rest:
+            return None
+        hit = by_lower.get(rest) or by_lower.get(self._everyday(rest).lower())
+        if hit is None:
+            return None
+        kind = hit.split()[-1]
+        picked = self.by_size(f"{adjective} {kind}")
+        if picked is None or picked == hit:
+            return hit
+        raise LanguageError(f"'{words}': the {adjective} {kind} is {picked}, not {hit}; say '{picked}' or"
+                            f" '{hit}'", [picked, hit])
 
     def kind_of(self, word: str, movable: bool = False) -> tuple[str, ...]:
         """The names a word could mean by their first or last words ("plate" → plate 1 … plate 6,

@@ -121,7 +121,9 @@ def test_a_table_setting_taught_with_the_words_people_use():
 @settings(max_examples=200, deadline=None)
 @given(world_names(), st.sampled_from(sorted(("small", "smallest", "little", "big", "largest", "middle", "medium"))))
 def test_size_words_pick_the_extreme_or_middle_of_a_kind(names, adjective):
-    """"pick up the small disk" (three disks of three sizes): the smallest; ties and kinds of one say nothing."""
+    """"pick up the small disk" (three disks of three sizes): the smallest; ties say nothing. A word of one
+    name ("the small blue" = the blue disk) is that name when the size word agrees or cannot be checked
+    (tests/language/test_size_with_a_name.py), and refused when it contradicts ("the big blue")."""
     scenario, obj, _fixture = names
     if "pick up" not in scenario.verbs:
         return
@@ -133,6 +135,13 @@ def test_size_words_pick_the_extreme_or_middle_of_a_kind(names, adjective):
         order = {"small": 0, "smallest": 0, "little": 0, "big": -1, "largest": -1, "middle": 1, "medium": 1}[adjective]
         if distinct and (order != 1 or len(kind) == 3):
             assert parse(f"pick up the {adjective} {word}", lex).obj == kind[order]
+        elif (len(kind) == 1 or word == obj) and f"{adjective} {word}" not in {n.lower() for n in lex.names}:
+            only = kind[0] if len(kind) == 1 else obj  # a word of one name, or a one-word name itself
+            if lex.by_size(f"{adjective} {only.split()[-1]}") in (None, only):
+                assert parse(f"pick up the {adjective} {word}", lex).obj == only
+            else:
+                with pytest.raises(LanguageError):
+                    parse(f"pick up the {adjective} {word}", lex)
         elif f"{adjective} {word}" not in {n.lower() for n in lex.names}:
             with pytest.raises(LanguageError):
                 parse(f"pick up the {adjective} {word}", lex)
