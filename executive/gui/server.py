@@ -144,7 +144,11 @@ class Bridge:
             vocab = await self.ask("vocabulary", {})
             if vocab.get("ok"):
                 self.vocabulary = vocab
-            await self.ask("view", {})  # the daemon publishes a frame at once
+            view = await self.ask("view", {})  # the daemon publishes a frame at once
+            # and says where things are now (the daemon publishes its state only when something changes): a
+            # state published meanwhile is newer than this answer and is kept
+            if self.state is None and view.get("ok") and isinstance(view.get("state"), dict):
+                self.state = view["state"]
         except NoReply:
             log.warning("the daemon did not answer the vocabulary query")
         status = await asyncio.to_thread(ask_json, self.client._session, self.client.keys.status)

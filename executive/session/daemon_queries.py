@@ -65,7 +65,14 @@ def choices(d: Daemon, req: dict) -> dict:
 
 
 def view(d: Daemon, req: dict) -> dict:
-    return d.frames.view(req)
+    """Turns the camera (`look`), asks for a frame, and carries the robot's state as the `state` key
+    publishes it (`state`, `mode`, `running`): the daemon publishes its state only when something changes,
+    so a client that starts later (the page server) learns where things are from this answer, at once."""
+    answer = d.frames.view(req)
+    if answer.get("ok"):
+        from executive.hw.perception import perceive
+        answer["state"] = {"state": perceive(d.world).to_dict(), "mode": str(d.mode), "running": d.running_text()}
+    return answer
 
 
 def library(d: Daemon, req: dict) -> dict:

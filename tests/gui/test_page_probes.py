@@ -1,0 +1,131 @@
+"""What the page-probe session found by opening the page in each world and using it as a newcomer does
+(real daemon process, real page server process, real headless Chromium). Each test failed before its fix."""
+
+from __future__ import annotations
+
+import contextlib
+import re
+
+import pytest
+
+from daemon_helpers import DaemonProcess
+from gui_helpers import ARTEFACTS, PageServer, log_texts, new_page, send_and_wait, wait_log
+
+pytestmark = [pytest.mark.browser, pytest.mark.daemon, pytest.mark.slow]
+
+
+@contextlib.contextmanager
+def world(tmp_path, scenario: str):
+    """A daemon of `scenario`, and a page server started after it (as `run --gui` starts one)."""
+    daemon = DaemonProcess(tmp_path / "lib", scenario, speed=0.0)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready()
+        yield daemon, server
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()
+
+
+def test_view_answer_carries_the_state(tmp_path):
+    """Protocol: a client that starts after the daemon asks `view` and learns where things are, at once."""
+    with world(tmp_path, "hanoi") as (daemon, _server):
+        answer = daemon.clients[0].ask("view", {})
+    assert answer["ok"], answer
+    assert answer["state"]["mode"] == "idle" and answer["state"]["running"] is None, answer
+    assert answer["state"]["state"]["blue disk"] == "left peg", answer
+
+
+def test_page_opened_before_any_move_shows_where_things_are(tmp_path, browser):
+    """Found: a page opened on a daemon that had not moved since the page server started showed
+    'not reported yet: shown after the robot's next step' and 'Robot at –' (there was no state query)."""
+    with world(tmp_path, "hanoi") as (_daemon, server):
+        page = new_page(browser, server.url)
+        page.wait_for_function("document.getElementById('places').textContent.includes('left peg')", timeout=15000)
+        assert "blue disk" in page.locator("#places").inner_text()
+        assert page.locator("#robot-at").inner_text() not in ("", "–")
+        assert page.locator("#right-gripper").inner_text() == "empty"
+        assert page.locator("#mode").inner_text() == "idle"
+        page.context.close()
+
+
+def test_box_sorting_has_no_dangling_robot_location(tmp_path, browser):
+    """Found: in box_sorting (the robot does not move between places: its state has no `robot` feature)
+    the robot panel said 'Robot at –' for ever. And every log entry repeated its cue: 'ACK ack: …',
+    'RUNNING running: …', 'SUCCESS pick up red box: success'."""
+    with world(tmp_path, "box_sorting") as (_daemon, server):
+        page = new_page(browser, server.url)
+        page.wait_for_function("document.getElementById('places').textContent.includes('red box')", timeout=15000)
+        robot_at = page.locator("#robot-at")
+        assert not robot_at.is_visible() or robot_at.inner_text() not in ("", "–"), robot_at.inner_text()
+        assert page.locator("#right-gripper").inner_text() == "empty"
+        page.get_by_role("textbox", name="Instructor").fill("p51")
+        page.get_by_role("button", name="Start demonstration").click()
+        wait_log(page, lambda t: "started" in t)
+        assert "SUCCESS" in send_and_wait(page, "pick up", "red box")
+        entries = log_texts(page)
+        assert any(t.startswith("ACK") and "pick up red box" in t for t in entries), entries
+        for t in entries:
+            cue, _, text = t.partition(" ")
+            assert not text.lower().startswith(cue.lower() + ":"), f"the cue is repeated: {t!r}"
+            assert not text.lower().endswith(": " + cue.lower()), f"the cue is repeated: {t!r}"
+        page.context.close()
+
+
+def _column_gaps(page) -> list[tuple[str, str, float]]:
+    """For each two panels one above the other in a column, the blank space between them."""
+    boxes = page.evaluate("""() => [...document.querySelectorAll('.panel')].filter((p) => p.offsetParent)
+        .map((p) => { const r = p.getBoundingClientRect();
+          return {id: p.getAttribute('aria-labelledby'), x: r.x, w: r.width, top: r.top + scrollY, bottom: r.bottom + scrollY}; })""")
+    gaps = []
+    for a in boxes:
+        below = [b for b in boxes if b is not a and b["top"] >= a["bottom"] - 1
+                 and b["x"] < a["x"] + a["w"] - 1 and a["x"] < b["x"] + b["w"] - 1]
+        if below:
+            b = min(below, key=lambda b: b["top"])
+            gaps.append((a["id"], b["id"], b["top"] - a["bottom"]))
+    return gaps
+
+
+@pytest.mark.parametrize("scenario", ["hanoi", "risotto"])
+def test_desktop_columns_have_no_blank_gap(tmp_path, browser, scenario):
+    """Found by looking at 1280x800 screenshots: the log panel (short while the log is) left a blank gap
+    of ~470 px above Learned skills, the grid's rows being as tall as the Teach panel."""
+    with world(tmp_path, scenario) as (_daemon, server):
+        page = new_page(browser, server.url, width=1280, height=800)
+        page.wait_for_function("document.getElementById('places').textContent.length > 0")
+        page.wait_for_timeout(500)
+        page.screenshot(path=str(ARTEFACTS / f"probe-{scenario}-desktop.png"), full_page=True)
+        gaps = _column_gaps(page)
+        assert gaps, "no two panels one above the other?"
+        for upper, lower, gap in gaps:
+            assert gap <= 20, f"{gap:.0f} px of blank between {upper} and {lower}: {gaps}"
+        page.context.close()
+
+
+def test_table_setting_choices_fit_a_phone_and_every_word_stays(tmp_path, browser):
+    """Found by looking at the 390x844 screenshot: after 'move to' in table_setting the page showed 37
+    word buttons, one or two a line, about two screens of them. They are now grouped by kind
+    (plate: 1 2 3 4 5 6 …), each still a button named by its word."""
+    with world(tmp_path, "table_setting") as (daemon, server):
+        vocab = daemon.clients[0].ask("vocabulary", {})
+        expected = daemon.clients[0].ask("choices", {"verb": "move to", "words": []})["choices"]
+        assert len(expected) >= 30
+        page = new_page(browser, server.url, width=390, height=844)
+        page.get_by_role("button", name="move to", exact=True).click()
+        choices = page.get_by_role("group", name="Choices")
+        choices.get_by_role("button", name="placemat 6", exact=True).wait_for()
+        page.screenshot(path=str(ARTEFACTS / "probe-table_setting-phone-choices.png"), full_page=True)
+        names = choices.get_by_role("button").evaluate_all(
+            "bs => bs.map((b) => b.getAttribute('aria-label') || b.textContent.trim())")
+        assert sorted(names) == sorted(expected)
+        height = choices.bounding_box()["height"]
+        assert height <= 844 * 0.5, f"the choices take {height:.0f} px of an 844 px phone screen"
+        # a word in a group is still chosen by its name, and the sentence is built with it
+        choices.get_by_role("button", name="plate 3", exact=True).click()
+        page.wait_for_function("document.getElementById('built').textContent.trim() === 'move to plate 3'")
+        assert vocab["ok"]
+        page.context.close()
