@@ -340,6 +340,17 @@ async function complete() {
 const CUE_LABEL = { ack: "ack", progress: "running", success: "success", error: "error", help: "help",
   done: "done", suggestions: "skills", learned: "learned" };
 
+/** The daemon's texts begin with their cue ('ack: pick up red box', 'running: …') for clients that print
+ * only the text; the log already shows the cue beside it ('ACK ack: …' said it twice). ('pick up red box:
+ * success' is kept whole: bench/gui.py waits for that text.) */
+function withoutCue(text, kind) {
+  let out = text;
+  for (const w of new Set([kind, CUE_LABEL[kind]].filter(Boolean))) {
+    if (out.toLowerCase().startsWith(w.toLowerCase() + ": ")) out = out.slice(w.length + 2);
+  }
+  return out;
+}
+
 function onFeedback(msg, live) {
   const data = msg.data || {};
   const instr = data.instruction || data.correction || data.call || page.refs.get(msg.ref);
@@ -349,7 +360,7 @@ function onFeedback(msg, live) {
     const i = page.refusals.findIndex((r) => r.error === data.reason);
     if (i >= 0) { page.refusals.splice(i, 1); return; }  // this page's own refusal, already logged
   }
-  let text = msg.text || "";
+  let text = withoutCue(msg.text || "", msg.kind);
   if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
     text += " — the world was reset to the task's starting arrangement";
@@ -458,6 +469,9 @@ function onState(msg) {
   const s = msg.state || {};
   setMode(msg.mode, msg.running);
   $("robot-at").textContent = s.robot ?? "–";
+  // a world where the robot does not go from place to place (box_sorting) has no `robot` feature: no row
+  // that would say "–" for ever
+  $("robot-at").hidden = $("robot-at-label").hidden = !("robot" in s) && Object.keys(s).length > 0;
   $("left-gripper").textContent = s["left gripper"] ?? "–";
   $("right-gripper").textContent = s["right gripper"] ?? "–";
   const key = JSON.stringify(s);  // most states only change what is running: the lists stay as they are
@@ -547,6 +561,7 @@ function renderPlaces(s) {
     for (const id of ["places", "containers", "others"]) $(id).textContent = "";
     $("containers-box").hidden = true;
     for (const id of ["robot-at", "left-gripper", "right-gripper"]) $(id).textContent = "–";
+    $("robot-at").hidden = $("robot-at-label").hidden = false;
     const li = document.createElement("li"); li.className = "unknown";
     li.textContent = page.robotSeen && page.mode ? "not reported yet: shown after the robot's next step"
       : "not known while the robot cannot be reached";
