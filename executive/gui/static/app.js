@@ -223,8 +223,21 @@ function renderBuilder() {
   }
   if (!a) { $("built").textContent = b.verb; return; }
   $("built").textContent = a.text + (a.slot && !a.complete ? ` ${a.before ? a.before + " " : ""}…` : "");
-  for (const word of a.choices) {
-    choices.append(button(word, () => { b.words.push(word); b.refocus = true; updateChoices(); }));
+  const choose = (word) => () => { b.words.push(word); b.refocus = true; updateChoices(); };
+  for (const item of groupedWords(a.choices)) {
+    if (typeof item === "string") { choices.append(button(item, choose(item))); continue; }
+    // numbered things of one kind (plate 1 … plate 6): one line, the kind said once, each button its
+    // number; its accessible name (and tooltip) stays the whole word
+    const line = document.createElement("div"); line.className = "kind";
+    const label = document.createElement("span"); label.className = "kind-label"; label.textContent = item.kind;
+    label.setAttribute("aria-hidden", "true");
+    line.append(label);
+    for (const [word, number] of item.words) {
+      const nb = button(number, choose(word));
+      nb.setAttribute("aria-label", word); nb.title = word;
+      line.append(nb);
+    }
+    choices.append(line);
   }
   if (b.refocus) {
     // the chosen button is gone with the old choices: a keyboard user's focus goes on to the next word, or
@@ -245,6 +258,23 @@ function renderBuilder() {
     note.textContent = `Choose the ${duration ? "duration" : ({ object: "object", ref: "place or reference",
       relation: "preposition", amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
   }
+}
+
+/** The words offered, in their order, with three or more "KIND N" of one kind put together as
+ * {kind, words: [[word, N], …]} at the first one's place: table_setting's `move to` offers 37 words,
+ * two screens of buttons on a phone, and six numbered kinds of them. */
+function groupedWords(words) {
+  const kindOf = (w) => { const m = /^(.*\S) (\d+)$/.exec(w); return m ? [m[1], m[2]] : null; };
+  const count = new Map();
+  for (const w of words) { const k = kindOf(w); if (k) count.set(k[0], (count.get(k[0]) || 0) + 1); }
+  const out = [], groups = new Map();
+  for (const w of words) {
+    const k = kindOf(w);
+    if (!k || count.get(k[0]) < 3) { out.push(w); continue; }
+    if (!groups.has(k[0])) { const g = { kind: k[0], words: [] }; groups.set(k[0], g); out.push(g); }
+    groups.get(k[0]).words.push([w, k[1]]);
+  }
+  return out;
 }
 
 async function sendInstruction() {
