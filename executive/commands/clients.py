@@ -146,6 +146,14 @@ def step_line(msg: dict) -> str | None:
     return f"{data['step'] + 1:3d}. [{data.get('chosen_by', '?')}] {data['instruction']}: {data.get('result')}{reason}"
 
 
+def run_exit(out: dict) -> int:
+    """0 only when the run succeeded and the scenario's goal holds: a run whose diagram said `done` short of
+    the goal did not do the task (exit 4, PROTOCOL's 'the task failed'), and a script must be able to tell."""
+    if out.get("outcome") == "success" and out.get("goal_reached") is False:
+        return EXIT_FAILED
+    return OUTCOME_EXIT.get(out.get("outcome"), EXIT_FAILED)
+
+
 def outcome_line(out: dict) -> str:
     extra = f" ({out['reason']}{': ' + ', '.join(out['options']) if out.get('options') else ''})" \
         if out.get("reason") else ""
@@ -192,7 +200,7 @@ def follow_run(client: LinkClient, run_ref: str, *, instructor: str, timeout: fl
                as_json: bool = False, after_seq: int = 0, stdin=None) -> int:
     """Follow the run `run_ref` to its `done`: print each step and help request as it comes and, when
     `prompt`, read a correction from stdin for each help request (an empty line or the end of input
-    leaves the robot waiting and exits 3). Exit code as `execute`: 0 success, 3 needs help, 4 otherwise."""
+    leaves the robot waiting and exits 3). Exit code as `execute`: 0 success (the goal reached), 3 needs help, 4 otherwise."""
     out = sys.stderr if as_json else sys.stdout
     sub = client.feedback()
     lines: _Lines | None = None
@@ -218,7 +226,7 @@ def follow_run(client: LinkClient, run_ref: str, *, instructor: str, timeout: fl
                 print(json.dumps(data), flush=True)
             else:
                 print(outcome_line(data), flush=True)
-            return OUTCOME_EXIT.get(data.get("outcome"), EXIT_FAILED)
+            return run_exit(data)
         if kind in ("success", "error"):
             line = step_line(msg)
             if line:

@@ -91,6 +91,19 @@ def parse_initial(text: str | None) -> dict[str, str] | None:
     return data
 
 
+def canonical_initial(initial: dict[str, str] | None, objects, fixtures) -> dict[str, str] | None:
+    """`--initial` with its names spelled as the scenario spells them: names are case-insensitive in the
+    language (`pick up the Blue Disk` works), so `{"Blue Disk": "Middle Peg"}` means the blue disk on the
+    middle peg. A name that matches nothing is kept as given, for the world's own refusal to name."""
+    if not initial:
+        return initial
+    def fold(name: str) -> str:
+        return " ".join(name.split()).casefold()
+    obj = {fold(n): n for n in objects}
+    fix = {fold(n): n for n in fixtures}
+    return {obj.get(fold(k), k): fix.get(fold(v), v) for k, v in initial.items()}
+
+
 def known_scenarios() -> list[str]:
     """The scenario names `SCENARIO` accepts (besides a path to a scenario file).
 
@@ -140,6 +153,7 @@ def make_world(scenario: Scenario, args, *, initial=None, goal=None, seed=None):
     """A fresh world; scenario-level input errors (unknown object, fixture or goal) become InputError."""
     from executive.hw.world import World
     from executive.scenario import ScenarioError
+    initial = canonical_initial(initial, scenario.object_names, scenario.fixture_names)
     try:
         return World(scenario, initial=initial, goal=goal if goal is not None else getattr(args, "goal", None),
                      seed=args.seed if seed is None else seed, noise=noise_from(args),

@@ -3,7 +3,8 @@
 Two places to run it: here, in a simulation of this process's own (`execute SCENARIO`), or on a
 running daemon (`execute --connect EP`, the daemon's world and library), where this command is a
 client that follows the run to its end, prints each help request as it comes and reads the
-instructor's correction at a prompt. Both exit 0 (success), 3 (the robot needs help) or 4 (failed).
+instructor's correction at a prompt. Both exit 0 (success, the goal reached), 3 (the robot needs help) or 4
+(failed, or ended short of the goal).
 """
 
 from __future__ import annotations
@@ -11,14 +12,15 @@ from __future__ import annotations
 import sys
 
 from executive.commands.common import (
-    add_world_options, emit, make_world, open_library, parse_initial, scenario_arg, scenario_help)
+    add_world_options, canonical_initial, emit, make_world, open_library, parse_initial, scenario_arg, scenario_help)
 from executive.errors import EXIT_FAILED, EXIT_HELP, EXIT_INPUT, InputError
 
 
 def register(sub) -> None:
     p = sub.add_parser("execute", epilog="On a daemon: `executive execute --connect tcp/127.0.0.1:7447 --task hanoi`"
                        " (the daemon's scenario; SCENARIO may be left out). Exit codes: 0 success, 2 bad input or a"
-                       " refused start, 3 the robot needs help (left waiting for a correction), 4 the task failed.")
+                       " refused start, 3 the robot needs help (left waiting for a correction), 4 the task failed (or the run"
+                       " ended without reaching the goal).")
     p.add_argument("scenario", nargs="?", metavar="SCENARIO",
                    help=scenario_help("the world to simulate here") + "; not needed with --connect")
     p.add_argument("--task", help="task name (default: the scenario's name)")
@@ -75,6 +77,14 @@ def _on_daemon(args) -> int:
         task = args.task or args.scenario
         if task is None:
             raise InputError("give --task (or SCENARIO, whose name is the task's) for the run on the daemon")
+        if initial:  # names as the daemon's world spells them (case-insensitive, as in the language)
+            from executive.link import NoReply
+            try:
+                vocab = client.ask("vocabulary", {}, args.timeout)
+            except NoReply:
+                vocab = {}
+            if vocab.get("ok"):
+                initial = canonical_initial(initial, vocab.get("objects", []), vocab.get("fixtures", []))
         payload = {"task": task, "initial": initial, "max_steps": args.max_steps}
         if args.instructor:
             payload["instructor"] = args.instructor
@@ -97,7 +107,7 @@ def _here(args) -> int:
         raise InputError("--no-prompt is for a run on a daemon (--connect); a run here ends at a help request")
     scenario = scenario_arg(args.scenario)
     task = args.task or scenario.name
-    initial = parse_initial(args.initial)
+    initial = canonical_initial(parse_initial(args.initial), scenario.object_names, scenario.fixture_names)
     library = open_library(args)
     try:
         try:
@@ -124,4 +134,5 @@ def _here(args) -> int:
         for i, s in enumerate(out["steps"], 1):
             print(f"{i:3d}. [{s['chosen_by']}] {s['instruction']}: {s['result']}")
         print(outcome_line(out))
-    return {"success": 0, "needs_help": EXIT_HELP}.get(out["outcome"], EXIT_FAILED)
+    from executive.commands.clients import run_exit
+    return run_exit(out)

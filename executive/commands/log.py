@@ -23,9 +23,11 @@ def run(args) -> int:
         if args.id.startswith("diag-"):
             return _diagram(library, args)
         try:
-            record = library.record(args.id)
+            record = library.record(padded := _padded(args.id))
         except ValueError as exc:
-            raise InputError(str(exc)) from exc
+            diagrams = [v["id"] for n in library.diagram_names() for v in library.diagram_versions(n)]
+            raise InputError(str(exc).replace(repr(padded), repr(args.id), 1) + (f"; diagram versions: {', '.join(diagrams[-4:])}" if diagrams else "")
+                             + " (ids as `executive library` lists them)") from exc
     finally:
         library.close()
     if args.json:
@@ -51,6 +53,13 @@ def run(args) -> int:
     if info.summary:
         say("  summary: " + json.dumps({k: v for k, v in info.summary.items() if k != "steps"}, sort_keys=True))
     return 0
+
+
+def _padded(rid: str) -> str:
+    """`demo-1` as `demo-000001`: a newcomer types the number, `executive library` lists it padded."""
+    import re
+    m = re.fullmatch(r"(demo|exec)-0*(\d{1,6})", rid.strip().lower())
+    return f"{m.group(1)}-{int(m.group(2)):06d}" if m else rid
 
 
 def _event(e: dict) -> None:
