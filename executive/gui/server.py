@@ -9,9 +9,9 @@ the protocol: every button the page has becomes exactly one public query (`instr
 (a state equal to the one before it is not repeated).
 
 WebSocket messages (JSON text unless said otherwise):
-  server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "status", "max_text", "server",
-                 "history": [feedback...]}`, `{"type": "feedback", "msg"}`, `{"type": "state", "msg"}`,
-                 `{"type": "alive", "alive", "vocabulary", "status", "state"}`,
+  server → page: `{"type": "hello", "robot", "alive", "vocabulary", "state", "status", "activity", "max_text",
+                 "server", "history": [feedback...]}`, `{"type": "feedback", "msg"}`, `{"type": "state", "msg"}`,
+                 `{"type": "alive", "alive", "vocabulary", "status", "state", "activity"}`,
                  `{"type": "reply", "rid", "reply"}` (a verdict or a query's answer),
                  binary: a camera frame = 8 bytes (big-endian float64, when it was taken, Unix s) + PNG.
   page → server: `{"op": "send", "kind": COMMAND, "body": {...}, "rid": N}`,
@@ -101,6 +101,9 @@ class Bridge:
         #: its state only when something changes, so a page server that starts (or a daemon that restarts)
         #: later would otherwise show no mode at all, or the vanished daemon's, until the next command
         self.status: dict | None = None
+        #: what the robot does under a pause (teach, autonomous, idle): the last unpaused mode seen, or the
+        #: `view` answer's `activity`; a page opened while paused needs it (Send corrects a paused run)
+        self.activity: str | None = None
         self._watch: asyncio.Task | None = None
 
     # -- life -----------------------------------------------------------------------------------------
@@ -128,11 +131,11 @@ class Bridge:
             alive = self.client.daemon_alive
             if alive != self.alive:
                 self.alive = alive
-                self.state = self.status = None  # the state seen was the daemon's that went away (or none)
+                self.state = self.status = self.activity = None  # the daemon's that went away (or none)
                 if alive:
                     await self._refresh()
                 self._all({"type": "alive", "alive": alive, "vocabulary": self.vocabulary, "status": self.status,
-                           "state": self.state})
+                           "state": self.state, "activity": self.activity})
             await asyncio.sleep(0.2)
 
     def reachable(self) -> bool:
@@ -149,6 +152,8 @@ class Bridge:
             # state published meanwhile is newer than this answer and is kept
             if self.state is None and view.get("ok") and isinstance(view.get("state"), dict):
                 self.state = view["state"]
+                if view.get("activity") in ("teach", "autonomous", "idle"):
+                    self.activity = view["activity"]
         except NoReply:
             log.warning("the daemon did not answer the vocabulary query")
         status = await asyncio.to_thread(ask_json, self.client._session, self.client.keys.status)
@@ -178,6 +183,8 @@ class Bridge:
         if msg == self.state:  # the daemon repeats an unchanged state (about every other one while moving)
             return             # nothing for a page to draw: not passing it on spares every page the work
         self.state = msg
+        if msg.get("mode") in ("teach", "autonomous", "idle"):
+            self.activity = msg["mode"]
         self._all({"type": "state", "msg": msg})
 
     def _on_frame(self, frame: bytes) -> None:
@@ -217,7 +224,8 @@ class Bridge:
         page = _Page(ws)
         self.pages.add(page)
         page.text({"type": "hello", "robot": self.robot, "alive": self.alive, "vocabulary": self.vocabulary,
-                   "state": self.state, "status": self.status, "max_text": MAX_TEXT, "server": self.instance,
+                   "state": self.state, "status": self.status, "activity": self.activity, "max_text": MAX_TEXT,
+                   "server": self.instance,
                    "history": list(self.history)})
         if self.frame is not None:
             page.image(self.frame)

@@ -67,11 +67,15 @@ def choices(d: Daemon, req: dict) -> dict:
 def view(d: Daemon, req: dict) -> dict:
     """Turns the camera (`look`), asks for a frame, and carries the robot's state as the `state` key
     publishes it (`state`, `mode`, `running`): the daemon publishes its state only when something changes,
-    so a client that starts later (the page server) learns where things are from this answer, at once."""
+    so a client that starts later (the page server) learns where things are from this answer, at once;
+    `activity` is what goes on under a pause (teach, autonomous or idle)."""
     answer = d.frames.view(req)
     if answer.get("ok"):
         from executive.hw.perception import perceive
         answer["state"] = {"state": perceive(d.world).to_dict(), "mode": str(d.mode), "running": d.running_text()}
+        # what a pause holds (mode `paused` says only that): a page opened then must know whether Send corrects
+        # a run or instructs a demonstration, and whether Undo and Finished apply
+        answer["activity"] = "teach" if d.teach is not None else "autonomous" if d.active_run is not None else "idle"
     return answer
 
 

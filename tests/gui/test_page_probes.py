@@ -128,3 +128,63 @@ def test_table_setting_choices_fit_a_phone_and_every_word_stays(tmp_path, browse
         page.wait_for_function("document.getElementById('built').textContent.trim() === 'move to plate 3'")
         assert vocab["ok"]
         page.context.close()
+
+
+@contextlib.contextmanager
+def taught_world(tmp_path, taught, speed: float = 1.0):
+    """A hanoi daemon on a copy of the taught library (the 20 study demonstrations), moving at `speed`."""
+    import shutil
+    shutil.copytree(taught, tmp_path / "lib")
+    daemon = DaemonProcess(tmp_path / "lib", "hanoi", speed=speed)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready()
+        yield daemon, server
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()
+
+
+def test_page_reloaded_while_a_run_is_paused_sends_corrections(tmp_path, browser, taught):
+    """Found driving a run as a newcomer: Run task, Pause, reload the page, type 'move to right peg' and
+    Send: the page sent it as an instruction (it had never seen the run's `autonomous` mode, only
+    `paused`) and the daemon refused it, 'the robot is running a task autonomously'."""
+    with taught_world(tmp_path, taught) as (_daemon, server):
+        page = new_page(browser, server.url)
+        page.get_by_role("textbox", name="Instructor").fill("p52")
+        page.get_by_role("button", name="Run task").click()
+        wait_log(page, lambda t: t.startswith("RUNNING") or t.startswith("SUCCESS move to"), timeout=30)
+        page.get_by_role("button", name="Pause").click()
+        page.wait_for_function("document.getElementById('mode').textContent === 'paused'")
+        page.reload()
+        page.wait_for_function("document.getElementById('mode').textContent === 'paused'")
+        n = len(log_texts(page))
+        box = page.get_by_role("textbox", name="Instruction")
+        box.fill("move to right peg")
+        box.press("Enter")
+        entry = wait_log(page, lambda t: "move to right peg" in t and (t.startswith("ACK") or t.startswith("REFUSED")),
+                         timeout=30, after=n)
+        assert entry.startswith("ACK"), entry
+        page.get_by_role("button", name="Stop").click()
+        wait_log(page, lambda t: t.startswith("DONE"), timeout=30)
+        page.context.close()
+
+
+def test_page_reloaded_while_a_demonstration_is_paused_offers_finished(tmp_path, browser):
+    """The same for a paused demonstration: after a reload Undo and Finished were disabled."""
+    with world(tmp_path, "hanoi") as (_daemon, server):
+        page = new_page(browser, server.url)
+        page.get_by_role("textbox", name="Instructor").fill("p53")
+        page.get_by_role("button", name="Start demonstration").click()
+        wait_log(page, lambda t: "started" in t)
+        assert "SUCCESS" in send_and_wait(page, "move to", "blue disk")
+        page.get_by_role("button", name="Pause").click()
+        page.wait_for_function("document.getElementById('mode').textContent === 'paused'")
+        page.reload()
+        page.wait_for_function("document.getElementById('mode').textContent === 'paused'")
+        assert page.get_by_role("button", name="Finished").is_enabled()
+        assert page.get_by_role("button", name="Undo").is_enabled()
+        page.context.close()

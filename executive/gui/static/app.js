@@ -141,7 +141,7 @@ function onHello(msg) {
   for (const fb of msg.history || []) onFeedback(fb, false);
   if (msg.vocabulary) setVocabulary(msg.vocabulary);
   const wasTeaching = page.teaching && page.robotSeen;
-  if (msg.alive) { page.robotSeen = true; showStatus(msg.state, msg.status); }
+  if (msg.alive) { page.robotSeen = true; underPause(msg.activity); showStatus(msg.state, msg.status); }
   else { unreachable("robot not reachable"); page.teaching = wasTeaching; }
   if (msg.alive && wasTeaching && !page.teaching) lostDemonstration();
   page.greeted = page.everGreeted = true;
@@ -534,6 +534,15 @@ function setMode(mode, running, task) {
   if (mode !== "teach" && mode !== "paused") hideSuggestions();
 }
 
+/** What goes on under a pause, as the server knows it (the last unpaused mode, or the daemon's `view`
+ * answer): a page opened while a run is paused must send a correction, while a demonstration is paused
+ * offer Undo and Finished (the state's mode says only `paused`). */
+function underPause(activity) {
+  if (!activity) return;
+  page.teaching = activity === "teach";
+  page.autonomous = activity === "autonomous";
+}
+
 /** The daemon came back (or the page server started after it): what the page showed may be stale. */
 function onAlive(msg) {
   const wasTeaching = page.teaching && page.robotSeen;
@@ -545,6 +554,7 @@ function onAlive(msg) {
     return;
   }
   page.robotSeen = true;
+  underPause(msg.activity);
   showStatus(msg.state, msg.status);
   if (wasTeaching && !page.teaching) lostDemonstration();
 }
