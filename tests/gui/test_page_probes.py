@@ -188,3 +188,49 @@ def test_page_reloaded_while_a_demonstration_is_paused_offers_finished(tmp_path,
         assert page.get_by_role("button", name="Finished").is_enabled()
         assert page.get_by_role("button", name="Undo").is_enabled()
         page.context.close()
+
+
+def test_page_reloaded_while_the_robot_asks_shows_its_question(tmp_path, browser):
+    """Found: Run task on a diagram with a tie asks for help; the page shows the options as buttons. After
+    a reload the question was only a line in the log (HELP …), no buttons: a newcomer had nothing to press
+    while the robot waited."""
+    _tie_library(tmp_path / "lib")
+    daemon = DaemonProcess(tmp_path / "lib", "hanoi", speed=0.0)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready()
+        page = new_page(browser, server.url, width=390, height=844)
+        page.get_by_role("textbox", name="Instructor").fill("p54")
+        page.get_by_role("button", name="Run task").click()
+        wait_log(page, lambda t: t.startswith("HELP"), timeout=30)
+        options = page.get_by_role("group", name="Help options")
+        options.get_by_role("button", name="move to blue disk", exact=True).wait_for()
+        page.reload()
+        page.wait_for_function("document.getElementById('mode').textContent === 'autonomous'")
+        answer = options.get_by_role("button", name="move to blue disk", exact=True)
+        answer.wait_for(timeout=10000)
+        n = len(log_texts(page))
+        answer.click()
+        wait_log(page, lambda t: t.startswith("ACK") and "move to blue disk" in t, timeout=30, after=n)
+        wait_log(page, lambda t: t.startswith("DONE"), timeout=60, after=n)
+        page.wait_for_function("document.getElementById('help-box').hidden")
+        page.context.close()
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()
+
+
+def _tie_library(lib):
+    import json as _json
+    import subprocess
+    import sys
+    script = lib.parent / "tie.jsonl"
+    script.write_text("\n".join(_json.dumps(x) for x in (
+        {"task": "hanoi", "instructor": "p01", "instructions": ["move to blue disk"]},
+        {"task": "hanoi", "instructor": "p02", "instructions": ["move to middle peg"]})) + "\n")
+    for args in (["demonstrate", "hanoi", "--script", str(script)], ["learn", "hanoi", "--include-failed"]):
+        subprocess.run([sys.executable, "-m", "executive", "--library", str(lib), *args], check=True,
+                       capture_output=True, timeout=300)

@@ -141,7 +141,13 @@ function onHello(msg) {
   for (const fb of msg.history || []) onFeedback(fb, false);
   if (msg.vocabulary) setVocabulary(msg.vocabulary);
   const wasTeaching = page.teaching && page.robotSeen;
-  if (msg.alive) { page.robotSeen = true; underPause(msg.activity); showStatus(msg.state, msg.status); }
+  if (msg.alive) {
+    page.robotSeen = true; underPause(msg.activity); showStatus(msg.state, msg.status);
+    // a question the robot still waits on (the page was opened or reloaded after it was asked): its options
+    // as buttons again, not only a line in the log
+    const asked = pendingHelp(msg.history || []);
+    if (asked && page.autonomous) showHelp(asked);
+  }
   else { unreachable("robot not reachable"); page.teaching = wasTeaching; }
   if (msg.alive && wasTeaching && !page.teaching) lostDemonstration();
   page.greeted = page.everGreeted = true;
@@ -532,6 +538,19 @@ function setMode(mode, running, task) {
     setDemoStatus("", false);
   }
   if (mode !== "teach" && mode !== "paused") hideSuggestions();
+}
+
+/** The last help request in the shared log that nothing after it answered (a correction's ack, a stop,
+ * the run's end, or the run moving on), or null. */
+function pendingHelp(history) {
+  let asked = null;
+  for (const fb of history) {
+    const data = fb.data || {};
+    if (fb.kind === "help") asked = fb;
+    else if (asked && (fb.kind === "done" || (fb.kind === "ack" && (data.correction != null || data.action === "stop"))
+      || (fb.ref === asked.ref && ["progress", "success", "error"].includes(fb.kind)))) asked = null;
+  }
+  return asked;
 }
 
 /** What goes on under a pause, as the server knows it (the last unpaused mode, or the daemon's `view`
