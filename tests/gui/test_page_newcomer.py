@@ -34,7 +34,8 @@ def test_the_robot_panel_shows_the_mode_before_any_command(robot, browser):
     expect(page.locator("#mode")).to_have_text("idle", timeout=T)
     expect(page.get_by_role("button", name="Undo", exact=True)).to_be_disabled()
     expect(page.get_by_role("button", name="Finished", exact=True)).to_be_disabled()
-    expect(page.locator("#places")).to_contain_text("next step")  # says why where things are is not shown yet
+    # where things are is shown at once too (the page server asks `view`, whose answer carries the state)
+    expect(page.locator("#places")).to_contain_text("left peg: blue disk, green disk, red disk", timeout=T)
     page.get_by_role("button", name="Start demonstration").click()
     expect(page.locator("#mode")).to_have_text("teaching (demonstration)", timeout=T)
     expect(page.get_by_role("button", name="Undo", exact=True)).to_be_enabled()
