@@ -141,7 +141,13 @@ function onHello(msg) {
   for (const fb of msg.history || []) onFeedback(fb, false);
   if (msg.vocabulary) setVocabulary(msg.vocabulary);
   const wasTeaching = page.teaching && page.robotSeen;
-  if (msg.alive) { page.robotSeen = true; showStatus(msg.state, msg.status); }
+  if (msg.alive) {
+    page.robotSeen = true; underPause(msg.activity); showStatus(msg.state, msg.status);
+    // a question the robot still waits on (the page was opened or reloaded after it was asked): its options
+    // as buttons again, not only a line in the log
+    const asked = pendingHelp(msg.history || []);
+    if (asked && page.autonomous) showHelp(asked);
+  }
   else { unreachable("robot not reachable"); page.teaching = wasTeaching; }
   if (msg.alive && wasTeaching && !page.teaching) lostDemonstration();
   page.greeted = page.everGreeted = true;
@@ -223,8 +229,21 @@ function renderBuilder() {
   }
   if (!a) { $("built").textContent = b.verb; return; }
   $("built").textContent = a.text + (a.slot && !a.complete ? ` ${a.before ? a.before + " " : ""}…` : "");
-  for (const word of a.choices) {
-    choices.append(button(word, () => { b.words.push(word); b.refocus = true; updateChoices(); }));
+  const choose = (word) => () => { b.words.push(word); b.refocus = true; updateChoices(); };
+  for (const item of groupedWords(a.choices)) {
+    if (typeof item === "string") { choices.append(button(item, choose(item))); continue; }
+    // numbered things of one kind (plate 1 … plate 6): one line, the kind said once, each button its
+    // number; its accessible name (and tooltip) stays the whole word
+    const line = document.createElement("div"); line.className = "kind";
+    const label = document.createElement("span"); label.className = "kind-label"; label.textContent = item.kind;
+    label.setAttribute("aria-hidden", "true");
+    line.append(label);
+    for (const [word, number] of item.words) {
+      const nb = button(number, choose(word));
+      nb.setAttribute("aria-label", word); nb.title = word;
+      line.append(nb);
+    }
+    choices.append(line);
   }
   if (b.refocus) {
     // the chosen button is gone with the old choices: a keyboard user's focus goes on to the next word, or
@@ -245,6 +264,23 @@ function renderBuilder() {
     note.textContent = `Choose the ${duration ? "duration" : ({ object: "object", ref: "place or reference",
       relation: "preposition", amount: "amount", gripper: "gripper" })[a.slot] || a.slot}.`;
   }
+}
+
+/** The words offered, in their order, with three or more "KIND N" of one kind put together as
+ * {kind, words: [[word, N], …]} at the first one's place: table_setting's `move to` offers 37 words,
+ * two screens of buttons on a phone, and six numbered kinds of them. */
+function groupedWords(words) {
+  const kindOf = (w) => { const m = /^(.*\S) (\d+)$/.exec(w); return m ? [m[1], m[2]] : null; };
+  const count = new Map();
+  for (const w of words) { const k = kindOf(w); if (k) count.set(k[0], (count.get(k[0]) || 0) + 1); }
+  const out = [], groups = new Map();
+  for (const w of words) {
+    const k = kindOf(w);
+    if (!k || count.get(k[0]) < 3) { out.push(w); continue; }
+    if (!groups.has(k[0])) { const g = { kind: k[0], words: [] }; groups.set(k[0], g); out.push(g); }
+    groups.get(k[0]).words.push([w, k[1]]);
+  }
+  return out;
 }
 
 async function sendInstruction() {
@@ -340,6 +376,17 @@ async function complete() {
 const CUE_LABEL = { ack: "ack", progress: "running", success: "success", error: "error", help: "help",
   done: "done", suggestions: "skills", learned: "learned" };
 
+/** The daemon's texts begin with their cue ('ack: pick up red box', 'running: …') for clients that print
+ * only the text; the log already shows the cue beside it ('ACK ack: …' said it twice). ('pick up red box:
+ * success' is kept whole: bench/gui.py waits for that text.) */
+function withoutCue(text, kind) {
+  let out = text;
+  for (const w of new Set([kind, CUE_LABEL[kind]].filter(Boolean))) {
+    if (out.toLowerCase().startsWith(w.toLowerCase() + ": ")) out = out.slice(w.length + 2);
+  }
+  return out;
+}
+
 function onFeedback(msg, live) {
   const data = msg.data || {};
   const instr = data.instruction || data.correction || data.call || page.refs.get(msg.ref);
@@ -349,7 +396,7 @@ function onFeedback(msg, live) {
     const i = page.refusals.findIndex((r) => r.error === data.reason);
     if (i >= 0) { page.refusals.splice(i, 1); return; }  // this page's own refusal, already logged
   }
-  let text = msg.text || "";
+  let text = withoutCue(msg.text || "", msg.kind);
   if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
     text += " — the world was reset to the task's starting arrangement";
@@ -458,6 +505,9 @@ function onState(msg) {
   const s = msg.state || {};
   setMode(msg.mode, msg.running);
   $("robot-at").textContent = s.robot ?? "–";
+  // a world where the robot does not go from place to place (box_sorting) has no `robot` feature: no row
+  // that would say "–" for ever
+  $("robot-at").hidden = $("robot-at-label").hidden = !("robot" in s) && Object.keys(s).length > 0;
   $("left-gripper").textContent = s["left gripper"] ?? "–";
   $("right-gripper").textContent = s["right gripper"] ?? "–";
   const key = JSON.stringify(s);  // most states only change what is running: the lists stay as they are
@@ -490,6 +540,28 @@ function setMode(mode, running, task) {
   if (mode !== "teach" && mode !== "paused") hideSuggestions();
 }
 
+/** The last help request in the shared log that nothing after it answered (a correction's ack, a stop,
+ * the run's end, or the run moving on), or null. */
+function pendingHelp(history) {
+  let asked = null;
+  for (const fb of history) {
+    const data = fb.data || {};
+    if (fb.kind === "help") asked = fb;
+    else if (asked && (fb.kind === "done" || (fb.kind === "ack" && (data.correction != null || data.action === "stop"))
+      || (fb.ref === asked.ref && ["progress", "success", "error"].includes(fb.kind)))) asked = null;
+  }
+  return asked;
+}
+
+/** What goes on under a pause, as the server knows it (the last unpaused mode, or the daemon's `view`
+ * answer): a page opened while a run is paused must send a correction, while a demonstration is paused
+ * offer Undo and Finished (the state's mode says only `paused`). */
+function underPause(activity) {
+  if (!activity) return;
+  page.teaching = activity === "teach";
+  page.autonomous = activity === "autonomous";
+}
+
 /** The daemon came back (or the page server started after it): what the page showed may be stale. */
 function onAlive(msg) {
   const wasTeaching = page.teaching && page.robotSeen;
@@ -501,6 +573,7 @@ function onAlive(msg) {
     return;
   }
   page.robotSeen = true;
+  underPause(msg.activity);
   showStatus(msg.state, msg.status);
   if (wasTeaching && !page.teaching) lostDemonstration();
 }
@@ -547,6 +620,7 @@ function renderPlaces(s) {
     for (const id of ["places", "containers", "others"]) $(id).textContent = "";
     $("containers-box").hidden = true;
     for (const id of ["robot-at", "left-gripper", "right-gripper"]) $(id).textContent = "–";
+    $("robot-at").hidden = $("robot-at-label").hidden = false;
     const li = document.createElement("li"); li.className = "unknown";
     li.textContent = page.robotSeen && page.mode ? "not reported yet: shown after the robot's next step"
       : "not known while the robot cannot be reached";
