@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 import textwrap
@@ -15,10 +14,17 @@ import numpy as np
 import pytest
 from PIL import Image
 
-pytestmark = [pytest.mark.slow,
-              pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run (Debian package xvfb) not installed")]
+from tests.system_packages import ensure_debian
+
+pytestmark = pytest.mark.slow
 
 XVFB = ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24"]
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _xvfb():
+    """xvfb-run, installed from Debian when missing (the test fails saying so if it cannot be)."""
+    ensure_debian("/usr/bin/xvfb-run", "xvfb", "running PyBullet's --gui window in a test")
 
 
 def _env():

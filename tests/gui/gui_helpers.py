@@ -4,8 +4,6 @@ separate processes on free loopback ports, and Debian's Chromium driven by Playw
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -14,22 +12,16 @@ import time
 import urllib.request
 from pathlib import Path
 
+from tests.system_packages import ensure_debian
+
 ARTEFACTS = Path(__file__).parent / "artefacts"
 CHROMIUM = "/usr/bin/chromium"
 
 
 def ensure_chromium() -> str:
-    """Debian's chromium, installed with apt-get when missing; fails (never skips) saying what to install."""
-    if os.path.exists(CHROMIUM):
-        return CHROMIUM
-    if os.geteuid() == 0 and shutil.which("apt-get"):
-        subprocess.run(["apt-get", "update"], check=False, capture_output=True, timeout=600)
-        subprocess.run(["apt-get", "install", "-y", "chromium"], check=False, capture_output=True, timeout=1800)
-    if not os.path.exists(CHROMIUM):
-        raise RuntimeError("the page tests need Debian's chromium at /usr/bin/chromium:"
-                           " run `apt-get update && apt-get install -y chromium` (as root) and"
-                           " `pip install playwright` (Playwright's own browser download is not used)")
-    return CHROMIUM
+    """Debian's chromium, installed with apt-get when missing; fails (never skips) saying what to install
+    (and that Playwright's own browser download is not used)."""
+    return ensure_debian(CHROMIUM, "chromium", "the page tests (Playwright; its own browser download is not used)")
 
 
 def free_port() -> int:
