@@ -18,14 +18,6 @@ from daemon_helpers import DaemonProcess
 pytestmark = [pytest.mark.daemon]
 
 
-@pytest.fixture
-def daemon(tmp_path):
-    d = DaemonProcess(tmp_path / "lib")
-    d.client(60)
-    yield d
-    d.close()
-
-
 def teach(d: DaemonProcess, *args: str, stdin: str = ""):
     return subprocess.run([sys.executable, "-m", "executive", "teach", *args, "--connect", d.endpoint,
                            "--instructor", "shell"], input=stdin, capture_output=True, text=True, timeout=180)

@@ -11,7 +11,6 @@ import sys
 import pytest
 
 from cli_helpers import executive, json_lines
-from daemon_helpers import DaemonProcess
 
 pytestmark = [pytest.mark.daemon]
 
@@ -31,14 +30,6 @@ put blue disk on right peg
 :finish
 :quit
 """
-
-
-@pytest.fixture
-def daemon(tmp_path):
-    d = DaemonProcess(tmp_path / "lib")
-    d.client(60)
-    yield d
-    d.close()
 
 
 def test_a_piped_session_with_comments_is_taught_as_written(daemon):

@@ -14,16 +14,6 @@ sys.path.insert(0, str(Path(__file__).parent.parent / "daemon"))  # DaemonProces
 @pytest.fixture
 def robot(tmp_path):
     """A Hanoi daemon (fast motion, library in tmp_path / "lib") and its page server."""
-    from daemon_helpers import DaemonProcess
-    from gui_helpers import PageServer
-    daemon = DaemonProcess(tmp_path / "lib", speed=0.0)
-    server = None
-    try:
-        daemon.client()
-        server = PageServer(daemon.endpoint)
-        server.wait_ready()
-        yield daemon, server
-    finally:
-        if server is not None:
-            server.close()
-        daemon.close()
+    from gui_helpers import robot_and_page
+    with robot_and_page(tmp_path / "lib") as pair:
+        yield pair

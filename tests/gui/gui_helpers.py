@@ -3,6 +3,7 @@ separate processes on free loopback ports, and Debian's Chromium driven by Playw
 
 from __future__ import annotations
 
+import contextlib
 import json
 import signal
 import socket
@@ -73,6 +74,24 @@ class PageServer:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
         self.proc.communicate(timeout=15)
+
+
+@contextlib.contextmanager
+def robot_and_page(library: Path, scenario: str = "hanoi", speed: float = 0.0):
+    """A daemon of `scenario` on `library` (a real `executive run` process) and, started after it as
+    `run --gui` starts one, its page server: yields (daemon, server), both stopped after."""
+    from daemon_helpers import DaemonProcess  # tests/daemon, put on sys.path by this folder's conftest
+    daemon = DaemonProcess(library, scenario, speed=speed)
+    server = None
+    try:
+        daemon.client(60)
+        server = PageServer(daemon.endpoint)
+        server.wait_ready(90)
+        yield daemon, server
+    finally:
+        if server is not None:
+            server.close()
+        daemon.close()
 
 
 def new_page(browser, url: str, *, width: int = 1280, height: int = 800, tutorial_seen: bool = True):

@@ -3,31 +3,19 @@
 
 from __future__ import annotations
 
-import contextlib
 import re
 
 import pytest
 
 from daemon_helpers import DaemonProcess
-from gui_helpers import ARTEFACTS, PageServer, log_texts, new_page, send_and_wait, wait_log
+from gui_helpers import ARTEFACTS, PageServer, log_texts, new_page, robot_and_page, send_and_wait, wait_log
 
 pytestmark = [pytest.mark.browser, pytest.mark.daemon, pytest.mark.slow]
 
 
-@contextlib.contextmanager
 def world(tmp_path, scenario: str):
     """A daemon of `scenario`, and a page server started after it (as `run --gui` starts one)."""
-    daemon = DaemonProcess(tmp_path / "lib", scenario, speed=0.0)
-    server = None
-    try:
-        daemon.client(60)
-        server = PageServer(daemon.endpoint)
-        server.wait_ready()
-        yield daemon, server
-    finally:
-        if server is not None:
-            server.close()
-        daemon.close()
+    return robot_and_page(tmp_path / "lib", scenario)
 
 
 def test_view_answer_carries_the_state(tmp_path):
@@ -130,22 +118,11 @@ def test_table_setting_choices_fit_a_phone_and_every_word_stays(tmp_path, browse
         page.context.close()
 
 
-@contextlib.contextmanager
 def taught_world(tmp_path, taught, speed: float = 1.0):
     """A hanoi daemon on a copy of the taught library (the 20 study demonstrations), moving at `speed`."""
     import shutil
     shutil.copytree(taught, tmp_path / "lib")
-    daemon = DaemonProcess(tmp_path / "lib", "hanoi", speed=speed)
-    server = None
-    try:
-        daemon.client(60)
-        server = PageServer(daemon.endpoint)
-        server.wait_ready()
-        yield daemon, server
-    finally:
-        if server is not None:
-            server.close()
-        daemon.close()
+    return robot_and_page(tmp_path / "lib", "hanoi", speed)
 
 
 def test_page_reloaded_while_a_run_is_paused_sends_corrections(tmp_path, browser, taught):
