@@ -210,6 +210,9 @@ def test_daemon_killed_and_started_again(tmp_path, browser):
         box.press("Enter")
         wait_log(page, lambda t: t.startswith("SUCCESS") and "move to blue disk" in t)
         expect(page.locator("#mode")).to_have_text("teaching (demonstration)", timeout=T)
+        # a live picture first (frames are rendered only once someone watches: on a loaded machine the
+        # first one came after the kill, and there was no last picture to grey)
+        expect(page.locator("#camera-wait")).to_be_hidden(timeout=T)
 
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
