@@ -8,6 +8,7 @@ and off Zenoh's callback threads.
 from __future__ import annotations
 
 import json
+import time
 
 from executive.link.keys import ALIVE_ANY, Keys, robot_of_alive
 
@@ -24,16 +25,35 @@ def live_robots(session, timeout: float = TIMEOUT) -> list[str]:
     return sorted(names)
 
 
+#: s between two tries of a query that found nobody to ask (doubling up to RETRY_MAX)
+RETRY_FIRST, RETRY_MAX = 0.01, 0.2
+
+
 def ask_json(session, key: str, timeout: float = TIMEOUT) -> dict | None:
-    """The first JSON object replied on `key`, or None when nobody answered."""
-    for reply in session.get(key, timeout=timeout):
-        if reply.ok is not None:
-            try:
-                value = json.loads(reply.ok.payload.to_bytes())
-            except ValueError:
-                return None
-            return value if isinstance(value, dict) else None
-    return None
+    """The first JSON object replied on `key`, or None when nobody answered within `timeout` s.
+
+    A get that finds no queryable in the session's routing table ends at once with no reply (Zenoh
+    1.x: eclipse-zenoh/zenoh#2767), and a session learns the router's queryables only after its first
+    query asks for them: a session opened a moment ago (every CLI command, each of a test's probes)
+    found nobody almost every time (0 of 20 on loopback). So an empty answer is asked again, a little
+    later each time, until the timeout is spent; only then does the caller hear that nobody answered."""
+    end = time.monotonic() + timeout
+    pause = RETRY_FIRST
+    while True:
+        replied = False
+        for reply in session.get(key, timeout=max(end - time.monotonic(), 0.001)):
+            replied = True
+            if reply.ok is not None:
+                try:
+                    value = json.loads(reply.ok.payload.to_bytes())
+                except ValueError:
+                    return None
+                return value if isinstance(value, dict) else None
+        left = end - time.monotonic()
+        if replied or left <= 0:  # an error reply is an answer; asking again would not change it
+            return None
+        time.sleep(min(pause, left))
+        pause = min(2 * pause, RETRY_MAX)
 
 
 def fleet_skills(client, timeout: float = TIMEOUT) -> dict:

@@ -135,13 +135,16 @@ def test_keywords_given_at_finished_are_found_locally_and_across_the_fleet(fleet
 def test_c_never_taught_is_offered_a_fetch_from_the_fleet_accepts_it_and_completes_it(fleet):
     c = fleet["clients"]["pr2c"]
 
+    seen_status = []
+
     def c_knows_a_fetch():
         import zenoh
         from executive.link import make_config
         with zenoh.open(make_config("client", connect=fleet["router"].endpoint)) as session:
             st = zenoh_ask(session, "l3d/pr2c/status") or {}
+        seen_status[:] = [st]
         return "fetch" in st.get("fleet", {}).get("robots", {}).get("pr2a", {}).get("subtasks", [])
-    assert wait_until(c_knows_a_fetch, 30, period=0.3)
+    assert wait_until(c_knows_a_fetch, 30, period=0.3), seen_status
     with Library(fleet["lib_c"]) as library:
         assert "fetch" not in library.diagram_names()  # never taught, never pulled
     assert c.demonstration("start", "table_setting")["ok"]
