@@ -9,6 +9,10 @@ whose handler enqueues and whose worker thread publishes the ack, as the daemon 
 the daemon renders only while someone subscribes) and interrupt->halt. Then the same floor and daemon row again
 with the secure deployment `executive secure init` generates (TLS, usrpwd, access control; the
 client commands on its instructor key), each TLS row's ratio taken to the TLS floor.
+The second floor, "raw query after each daemon step's pause", sends the same raw queries after the
+same idle pauses the daemon row's client has (each step's ack -> success, ~9 ms): a query after an
+idle pause costs ~3-4x one sent back to back (threads park, cores idle), and every daemon
+instruction comes after one, so its "in rhythm" ratio is what the daemon adds over the transport.
 The servers are this file run with --serve raw|link. Takes ~1 min at --n 300 on 2 idle cores.
 """
 
@@ -113,18 +117,35 @@ def spawn(mode: str, endpoint: str, zenoh_config: str | None = None) -> subproce
     return subprocess.Popen([sys.executable, __file__, "--serve", mode, "--listen", endpoint, *extra])
 
 
-def bench_floor(n: int, warmup: int, deployment: Path | None = None, runs: int = 3) -> tuple[np.ndarray, list[float]]:
+def timed_after(fn, n: int, warmup: int, pauses: np.ndarray) -> np.ndarray:
+    """`timed`, but each call comes after an idle pause, the next of `pauses` (ms, cycled)."""
+    waits = itertools.cycle(pauses / 1e3)
+    for _ in range(warmup):
+        time.sleep(next(waits))
+        fn()
+    out = np.empty(n)
+    for i in range(n):
+        time.sleep(next(waits))
+        t0 = time.perf_counter()
+        fn()
+        out[i] = time.perf_counter() - t0
+    return out * 1e3
+
+
+def bench_floor(n: int, warmup: int, deployment: Path | None = None, runs: int = 3,
+                pauses: np.ndarray | None = None) -> tuple[np.ndarray, list[float]]:
     """The floor as `runs` fresh process pairs of n/runs queries each, and each run's median.
 
     Why several: on a 2-core VM one process pair lands at ~0.08 ms and the next at ~0.2 ms (measured:
     bimodal per pair, stable within it, TLS or not), so one pair makes every ratio a coin toss; the
     floor is the median over all of them."""
-    parts = [bench_raw(max(n // runs, 10), warmup, deployment) for _ in range(runs)]
+    parts = [bench_raw(max(n // runs, 10), warmup, deployment, pauses) for _ in range(runs)]
     return np.concatenate(parts), [float(np.median(p)) for p in parts]
 
 
-def bench_raw(n: int, warmup: int, deployment: Path | None = None) -> np.ndarray:
-    """The floor; with `deployment`, over its TLS + usrpwd + access-control configs."""
+def bench_raw(n: int, warmup: int, deployment: Path | None = None, pauses: np.ndarray | None = None) -> np.ndarray:
+    """The floor; with `deployment`, over its TLS + usrpwd + access-control configs; with `pauses` (ms),
+    each query comes after the next of those pauses, idle (the daemon rows' rhythm)."""
     ep = free_endpoint()
     if deployment is not None:
         proc = spawn("raw", ep, str(deployment / "daemon.json5"))
@@ -145,7 +166,7 @@ def bench_raw(n: int, warmup: int, deployment: Path | None = None) -> np.ndarray
             replies = list(session.get(key, payload=body, timeout=5))
             assert replies and replies[0].ok is not None
 
-        result = timed(once, n, warmup)
+        result = timed(once, n, warmup) if pauses is None else timed_after(once, n, warmup, pauses)
         live.undeclare()
         return result
     finally:
@@ -224,9 +245,10 @@ MOVES = ("move to left peg", "move to right peg")  # valid in any Hanoi state
 
 
 def bench_daemon_ack(command: str | None, n: int, warmup: int, deployment: Path | None = None, *,
-                     watch_camera: bool = False) -> np.ndarray | None:
+                     watch_camera: bool = False, pauses: list | None = None) -> np.ndarray | None:
     """With `watch_camera` the client also subscribes to the head camera, as an open page does: the
-    daemon then renders a frame after every step (it renders none while nobody watches)."""
+    daemon then renders a frame after every step (it renders none while nobody watches). `pauses`
+    collects each step's ack -> end (ms): how long the client idles before its next instruction."""
     if not command:
         return None
     with daemon_client(command, deployment) as client:
@@ -245,7 +267,10 @@ def bench_daemon_ack(command: str | None, n: int, warmup: int, deployment: Path 
             if i >= warmup:
                 out.append((time.perf_counter() - t0) * 1e3)
             # not timed: let the move finish so the next instruction finds the robot idle
+            t1 = time.perf_counter()
             fb.wait(lambda m: m["ref"] == cid and m["kind"] in ("success", "error"), 60)
+            if pauses is not None and i >= warmup:
+                pauses.append((time.perf_counter() - t1) * 1e3)
         return np.array(out)
 
 
@@ -272,13 +297,14 @@ def bench_daemon_interrupt(command: str | None, n: int) -> np.ndarray | None:
 
 
 # ---- report -----------------------------------------------------------------------------------------
-def row(name: str, ms: np.ndarray | None, floor: float | None, hint: str = "") -> str:
+def row(name: str, ms: np.ndarray | None, floor: float | None, hint: str = "", paced: float | None = None) -> str:
+    """One table line; `paced` (the floor in the daemon rows' rhythm) adds the second ratio."""
     if ms is None:
         return f"{name:<48} {'-':>6} {'not measured':>12}   {hint}"
     med, p99 = float(np.median(ms)), float(np.percentile(ms, 99))
     ratio = f"{med / floor:>7.2f}x" if floor else f"{'-':>8}"
-    return f"{name:<48} {len(ms):>6} {med:>9.3f} ms {p99:>8.3f} ms {ratio}"
-
+    in_rhythm = f"{med / paced:>9.2f}x" if paced else ""
+    return f"{name:<48} {len(ms):>6} {med:>9.3f} ms {p99:>8.3f} ms {ratio}{in_rhythm}"
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -305,35 +331,50 @@ def main(argv: list[str] | None = None) -> int:
     started = time.perf_counter()
     raw, raw_runs = bench_floor(args.n, args.warmup)
     verdicts, acks = bench_link(args.n, args.warmup)
-    daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup)
+    steps: list[float] = []  # each daemon step's ack -> end: the client's idle pause before its next instruction
+    daemon_ack = bench_daemon_ack(args.daemon, args.n, args.warmup, pauses=steps)
+    paced = bench_floor(args.n, args.warmup, pauses=np.array(steps))[0] if steps else None
     daemon_watched = bench_daemon_ack(args.daemon, args.n, args.warmup, watch_camera=True)
     daemon_halt = bench_daemon_interrupt(args.daemon, args.n)
-    raw_tls = daemon_tls = None
+    raw_tls = daemon_tls = paced_tls = None
+    tls_steps: list[float] = []
     tls_runs: list[float] = []
     if not args.no_tls:
         with tempfile.TemporaryDirectory(prefix="bench-link-tls-") as tmp:
-            raw_tls, tls_runs = bench_floor(args.n, args.warmup, secure_deployment(Path(tmp) / "raw"))
+            raw_deployment = secure_deployment(Path(tmp) / "raw")
+            raw_tls, tls_runs = bench_floor(args.n, args.warmup, raw_deployment)
             if args.daemon:
-                daemon_tls = bench_daemon_ack(args.daemon, args.n, args.warmup, secure_deployment(Path(tmp) / "daemon"))
+                daemon_tls = bench_daemon_ack(args.daemon, args.n, args.warmup, secure_deployment(Path(tmp) / "daemon"),
+                                              pauses=tls_steps)
+                paced_tls = bench_floor(args.n, args.warmup, raw_deployment, pauses=np.array(tls_steps))[0]
     floor = float(np.median(raw))
     tls_floor = float(np.median(raw_tls)) if raw_tls is not None else None
+    rhythm = float(np.median(paced)) if paced is not None else None
+    tls_rhythm = float(np.median(paced_tls)) if paced_tls is not None else None
     print(f"Zenoh link latency on loopback ({os.cpu_count()} cores, zenoh-python, peer mode, two processes;"
           f" load average {load[0]:.2f} at the start, {os.getloadavg()[0]:.2f} at the end,"
           f" {time.perf_counter() - started:.0f} s)")
-    print(f"{'path':<48} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}")
+    print(f"{'path':<48} {'n':>6} {'median':>12} {'p99':>11} {'ratio':>8}" + (f" {'in rhythm':>10}" if rhythm else ""))
     print(row("raw zenoh query -> reply (bare queryable)", raw, floor))
+    print(row("raw query after each daemon step's pause", paced, floor, "--daemon CMD", rhythm))
     print(row("LinkServer request -> verdict", verdicts, floor))
     print(row("LinkServer instruction -> ack (toy worker)", acks, floor))
-    print(row("daemon instruction -> ack", daemon_ack, floor, "--daemon CMD"))
-    print(row("daemon instruction -> ack, camera watched", daemon_watched, floor, "--daemon CMD"))
+    print(row("daemon instruction -> ack", daemon_ack, floor, "--daemon CMD", rhythm))
+    print(row("daemon instruction -> ack, camera watched", daemon_watched, floor, "--daemon CMD", rhythm))
     print(row("daemon interrupt -> halt (state paused)", daemon_halt, floor, "--daemon CMD"))
     if not args.no_tls:
         print(row("TLS: raw zenoh query -> reply (secure init)", raw_tls, tls_floor))
-        print(row("TLS: daemon instruction -> ack (secure init)", daemon_tls, tls_floor, "--daemon CMD"))
+        print(row("TLS: raw query after each daemon step's pause", paced_tls, tls_floor, "--daemon CMD", tls_rhythm))
+        print(row("TLS: daemon instruction -> ack (secure init)", daemon_tls, tls_floor, "--daemon CMD", tls_rhythm))
     print("raw medians per process pair: " + ", ".join(f"{m:.3f}" for m in raw_runs) + " ms"
           + ("; TLS: " + ", ".join(f"{m:.3f}" for m in tls_runs) + " ms" if tls_runs else ""))
-    print("ratio = median / the raw median over the same transport (TLS rows: the TLS raw median); target:"
-          " daemon instruction->ack < 2 ms median and <= 3x raw; interrupt->halt < 100 ms median")
+    if steps:
+        print(f"daemon step (ack -> success), the client's idle pause before its next instruction: median"
+              f" {np.median(steps):.1f} ms" + (f"; TLS {np.median(tls_steps):.1f} ms" if tls_steps else ""))
+    print("ratio = median / the raw median over the same transport (TLS rows: the TLS raw median); in rhythm ="
+          " median / the raw median of queries sent after the same idle pauses as the daemon's instructions"
+          " (a query after an idle pause costs ~3x one sent back to back: threads and cores have gone to sleep);"
+          " target: daemon instruction->ack < 2 ms median and <= 3x raw; interrupt->halt < 100 ms median")
     return 0
 
 
