@@ -606,6 +606,17 @@ def tidy(text: str) -> str:
     return t
 
 
+#: what a person types to take back the previous instruction (tidied: "Undo.", "undo please", "can you
+#: undo that?"); a bare "oops" is not one (it may be about a typo), it is refused naming 'undo'
+_UNDO = re.compile(r"^(?:(?:oops|whoops|sorry),? )?(?:undo|take (?:that|it) back|scratch that|cancel that|revert|go back)"
+                   r"(?: (?:that|it|this|the last (?:one|step|move|instruction|command)|last step|one step))?$")
+
+
+def is_undo(text: str) -> bool:
+    """Whether `text` asks to undo the previous instruction (the Undo button's `undo`, however typed)."""
+    return bool(_UNDO.match(tidy(text)))
+
+
 def _digits(text: str) -> str:
     """A name's number in digits: "placemat one", "plate1", "placemat #2", "plate no. 3", "the fourth cup"."""
     words = text.split(" ")
@@ -642,7 +653,7 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
     t = _amounts_in_words(t)
     for pattern, replacement in _REPHRASE:
         t = pattern.sub(replacement, t)
-    if re.match(r"^(?:undo|oops|whoops|take (?:that|it) back|revert|cancel that|scratch that)\b", t):  # "Undo.", "undo that", "oops" (the session takes exactly 'undo' before parsing)
+    if re.match(r"^(?:undo|oops|whoops|take (?:that|it) back|revert|cancel that|scratch that)\b", t):  # what is_undo does not take ("oops", "undo the last two"): name the word that is
         raise LanguageError(f"'{text}': to take back the previous instruction, send just 'undo' (the Undo button)",
                             ["undo"])
     t = _going_to_get(text, t, lex)

@@ -17,7 +17,7 @@ from executive.bt.tree import Runner
 from executive.decision.policy import Action, Frame, Policy, resolve
 from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
-from executive.language import LanguageError, parse
+from executive.language import LanguageError, is_undo, parse
 from executive.memory import Library
 from executive.session.poses import pose_event, record_pose
 from executive.skills.run import SkillRun
@@ -168,7 +168,7 @@ class TeachingSession:
                                       " finished (its success or error feedback)", perceive(self.world), time.time())
         if self._t0 is None:
             self._t0 = time.time()
-        if text.strip().lower() == "undo":
+        if is_undo(text):  # "Undo.", "undo please", "undo that": the Undo button's undo
             return self.undo()
         self.measures.instructions += 1
         # a noisy perception draws from the world's generator, so it keeps its place in the sequence
