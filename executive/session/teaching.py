@@ -9,7 +9,7 @@ made the robot act, `bad` = commands refused (unknown words, failed precondition
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import py_trees
 
@@ -26,6 +26,24 @@ from executive.vocabulary import CALL_RE, Instruction, Step
 #: the most steps one selected subtask call may run before it is stopped (a call whose parameters make
 #: it repeat itself would otherwise run ~600 steps a second until someone sends stop)
 SELECT_STEP_BUDGET = 200
+
+
+def onto_the_stack(world: World, instruction: Instruction) -> Instruction:
+    """'put the blue disk on the green disk' with the green disk on top of the right peg's stack means
+    'put blue disk on right peg' (what the robot does and the step recorded): a thing without a flat
+    top takes nothing on itself, but the peg its stack stands on does (on a table things lie side by
+    side, so "on the olive oil" is not "on the table"). Anything else is left as
+    said, for the skill's preconditions to accept or refuse with their reason (a disk under another
+    one, a thing held, a flat top that carries things itself)."""
+    ref = instruction.ref
+    if instruction.verb != "put" or instruction.relation != "on" or ref not in world.objects \
+            or ref == instruction.obj or world.objects[ref].spec.flat_top or world.holder_of(ref) is not None:
+        return instruction
+    under = world.support(ref)
+    fixture = world.fixtures.get(under)
+    if fixture is None or fixture.spec.kind != "peg" or world.on_top_of(ref):  # (a table's things lie side by side)
+        return instruction
+    return replace(instruction, ref=under)
 
 
 @dataclass
@@ -186,6 +204,7 @@ class TeachingSession:
             # the instructor pressing Finished; `finish()` records the terminal decision
             self.measures.instructions -= 1
             return CommandResult(text, "success", None, None, instruction)
+        instruction = onto_the_stack(self.world, instruction)
         reason = self.runner.unsupported(instruction)
         if reason:
             return self._refuse(instruction.text, reason, before, started)

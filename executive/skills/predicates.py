@@ -213,8 +213,12 @@ def accepts(b: Bound) -> Verdict:
         tops = [o.name for o in world.scenario.objects if o.flat_top and o.name != b.object]
         on_what = f"on an object with a flat top ({', '.join(tops)})" if tops else ""
         under = world.support(ref)  # "on top of the blue disk" on a peg: the stack is the peg's
-        stack = f"; to stack it on {ref}, say 'put {b.object} on {under}'" \
-            if b.relation == "on" and under in world.fixtures and "on" in world.fixtures[under].spec.accepts else ""
+        stack = ""
+        if b.relation == "on" and under in world.fixtures and "on" in world.fixtures[under].spec.accepts:
+            above = world.on_top_of(ref)  # (with nothing above it, the session reads it as onto the stack)
+            stack = (f"; {ref} is under {', '.join(above)}, and only the top of a stack takes things: 'put"
+                     f" {b.object} on {under}' puts it on {above[-1]}") if above else \
+                f"; to stack it on {ref}, say 'put {b.object} on {under}'"
         return False, (f"{ref} is an object without a flat top, not a place to put things {b.relation}; put it on or"
                        f" in a fixture{', ' + on_what if on_what else ''}, or left of / right of {ref}{stack}")
     return False, f"unknown reference {ref}"

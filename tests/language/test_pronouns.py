@@ -157,8 +157,12 @@ def test_hanoi_in_a_newcomers_words():
         refused = s.command("put it on top of the blue disk")  # nothing held yet: refused, but not with a stack hint
         assert refused.status == "refused"
         s.command("pick up red disk")
+        on_disk = s.command("put red disk on top of the blue disk")  # the top of the right peg's stack: that peg
+        assert on_disk.text == "put red disk on right peg" and on_disk.status == "refused", on_disk
+        assert "'move to right peg'" in on_disk.reason, on_disk.reason
+        s.command("move to the blue disk")
         on_disk = s.command("put red disk on top of the blue disk")
-        assert on_disk.status == "refused" and "'put red disk on right peg'" in on_disk.reason, on_disk.reason
+        assert on_disk.status == "refused" and "larger disk on a smaller" in on_disk.reason, on_disk.reason
 
 
 def test_a_word_for_several_things_left_open_says_which_they_are():
