@@ -675,7 +675,8 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
 
 def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
           it_fixture: str | None = None, holding: tuple[str, ...] = (),
-          focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = ()) -> Instruction:
+          focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = (),
+          uncovered: Callable[[], tuple[str, ...]] | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -689,7 +690,11 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     was named last, what lies in reach), or a function giving them, called only for such a word (reach
     reads the world: not on every instruction's critical path). A word that names several things ("the plate" with six
     plates) means the one of them in the first tier that holds exactly one; otherwise it is refused,
-    listing them."""
+    listing them.
+
+    `uncovered`: a function giving the movable things with nothing on them (and not held), called only
+    for "the top disk", "the disk on top", "the top one": of the kind, the one with nothing on it
+    (when several stacks have a top, the one in focus)."""
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
@@ -727,6 +732,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                     raise LanguageError(f"'{name}' is several things; the robot takes one per instruction: say which,"
                                         f" e.g. {example}{each}", [one])
             name = _bare(name)  # the scenario's own name wins over dropping an article
+            top = _TOP.match(name.lower()) if uncovered is not None else None
+            if pool and top and name.lower() not in lex.lower_names():
+                meant = _on_top(lex, top.group(1) or top.group(2), name, role, focus, uncovered,
+                                held=holding if verb == "put" else ())
+                if meant is not None:
+                    return meant
             if pool and name.lower() not in lex.lower_names():
                 room = lex._rooms.get(name.lower())
                 if room is not None:
@@ -953,6 +964,40 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     word = f"'{name}'" if said is None or name in said.lower() else f"'{said}' (a {name} here)"
     raise LanguageError(f"{word} could be {', '.join(candidates)}{why}; say which {role}, e.g. '{candidates[0]}'",
                         list(candidates))
+
+
+#: "top disk", "topmost disk", "uppermost one", "disk on top", "one on top" (tidied, article dropped)
+_TOP = re.compile(r"^(?:(?:very )?(?:top|topmost|top-most|uppermost|upper|highest) (.+)|(.+?) (?:on|at the) top"
+                  r"(?: of the (?:stack|pile|tower))?)$")
+
+
+def _on_top(lex: Lexicon, kind: str, said: str, role: str, focus, uncovered,
+            held: tuple[str, ...] = ()) -> str | None:
+    """The thing 'the top disk' names: of the kind ("one": anything movable), the one with nothing on
+    it; of several such (two stacks), the one in reach, else the one in focus; else refused, listing them.
+    `held` (putting): the one of the kind the robot holds, if one, is the top disk it took off.
+    None when the words name no kind of movable thing ("the top shelf": the caller reads it as usual)."""
+    members = tuple(sorted(lex.objects)) if kind in ("one", "thing", "object") else \
+        next((k for sp in lex.spellings(kind) if (k := lex.kind_of(sp, movable=True))), ())
+    if len(members) < 2:
+        return None
+    mine = [n for n in members if n in held]
+    if len(mine) == 1:
+        return mine[0]
+    free = uncovered()
+    tops = tuple(n for n in members if n in free)
+    if len(tops) == 1:
+        return tops[0]
+    tiers = (focus() if callable(focus) else focus) if focus else ()
+    # a word about the stack in front of the robot: what lies in reach (the last tier) comes first
+    meant = _in_focus(tops, tiers[-1:] + tiers[:-1])
+    if meant is not None:
+        return meant
+    if not tops:
+        raise LanguageError(f"'{said}': no {kind} lies free on top of a stack (the robot holds them, or each has"
+                            f" something on it); say which {role}, e.g. '{members[0]}'", list(members))
+    raise LanguageError(f"'{said}' could be {', '.join(tops)} (each is on top of its stack); say which {role}, or"
+                        f" move to the stack you mean first, e.g. 'move to {tops[0]}'", list(tops))
 
 
 def _in_focus(candidates: tuple[str, ...], focus: tuple[tuple[str, ...], ...], any_one: bool = False) -> str | None:

@@ -197,7 +197,8 @@ class TeachingSession:
         held = tuple(h.obj for h in self.world.held.values())
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
-                                it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held))
+                                it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held),
+                                uncovered=self._uncovered)
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -209,6 +210,11 @@ class TeachingSession:
         if reason:
             return self._refuse(instruction.text, reason, before, started)
         return self._start(instruction, before, started, sim0)
+
+    def _uncovered(self) -> tuple[str, ...]:
+        """The things "the top disk" can be: not held, nothing stacked on them."""
+        w = self.world
+        return tuple(n for n in w.objects if w.holder_of(n) is None and not w.on_top_of(n) and not w.resting_on_top(n))
 
     def _focus(self, held: tuple[str, ...]) -> tuple[tuple[str, ...], ...]:
         """What "the plate" can mean when there are six (language.parse's focus), nearest first: what
