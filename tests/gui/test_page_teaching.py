@@ -116,8 +116,12 @@ def test_camera_shows_motion_and_looks_left(tmp_path, browser):
         count = page.evaluate("executivePage.frames.length")
         page.get_by_role("button", name="Look left").click()
         page.wait_for_function(f"executivePage.frames.length > {count}")
-        page.wait_for_timeout(300)
-        assert _camera_png(page) != arrived, "look left did not change the camera image"
+        # the first frame after the click may be one rendered before the pan (under a loaded CI run the
+        # step's last frame came after the click, and the test failed once): wait for the picture to turn
+        end = time.monotonic() + 15
+        while _camera_png(page) == arrived and time.monotonic() < end:
+            page.wait_for_timeout(200)
+        assert _camera_png(page) != arrived, "look left did not change the camera image within 15 s"
         ages = page.evaluate("executivePage.frames.map(f => f.age)")
         assert max(ages) < 5.0, ages  # generous: frames are shown as they come, not queued (bench/gui.py measures)
         context.close()
