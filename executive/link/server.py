@@ -26,7 +26,6 @@ from typing import Any
 import zenoh
 
 from executive.link.keys import COMMANDS, Keys, check_instructor
-from executive.link.unknown_keys import KeyGuide
 from executive.link.messages import (FEEDBACK_KINDS, MODES, Feedback, Request, RequestError, StatePublication,
                                      Verdict, parse_request)
 
@@ -144,9 +143,6 @@ class LinkServer:
                 self._session.declare_queryable(self.keys.query(name), self._answer_callback(name, answer),
                                                 complete=True)
                 for name, answer in (queries or {}).items()]
-            # a mistyped key, or a get on a publication, is told what the keys are (link.unknown_keys)
-            self.guide = KeyGuide(self.keys, (queries or {}).keys())
-            self._queryables.append(self._session.declare_queryable(f"{self.keys.prefix}/**", self._on_unknown_key))
             # one robot, one name: two daemons under one name would split the commands and interleave seq
             started = time.perf_counter()
             if self._another_daemon(config):
@@ -284,19 +280,6 @@ class LinkServer:
         """Commands submitted and not answered yet."""
         with self._pending_lock:
             return len(self._pending)
-
-    def _on_unknown_key(self, query: zenoh.Query) -> None:
-        """Every query on the robot's keys comes here too (Zenoh calls each matching queryable): silent on
-        served keys and key expressions, `{"ok": false, "error"}` saying what the keys are otherwise."""
-        try:
-            with query:
-                key = str(query.key_expr)
-                if self.guide.served(key) or any(c in key for c in "*$"):
-                    return
-                query.reply(key, json.dumps({"ok": False, "error": self.guide.explain(key)}).encode(),
-                            encoding=_JSON)
-        except Exception:
-            log.exception("answering a query on an unknown key failed")
 
     def _answer_callback(self, name: str, answer: Answerer) -> Callable[[zenoh.Query], None]:
         """Data queries answer with `{"ok": true, ...answer}` or `{"ok": false, "error": ...}`, exactly once."""

@@ -120,7 +120,6 @@ class Daemon:
         self.link.on_camera_watched(self.frames.viewer_changed)
         self.fleet = FleetQueryables(self.link._session, robot, self.inbox.asker("fleet"), library=library,
                                      scenario=scenario.name, feedback=self.feedback)
-        self.link.guide.also_served(self.fleet.keys.status, self.fleet.keys.library_docs)
         self.publish_state()
 
     # -- what the daemon is doing -------------------------------------------------------------------
