@@ -676,7 +676,8 @@ def _read(text: str, lex: Lexicon) -> tuple[str, str]:
 def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, it_object: str | None = None,
           it_fixture: str | None = None, holding: tuple[str, ...] = (),
           focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = (),
-          uncovered: Callable[[], tuple[str, ...]] | None = None) -> Instruction:
+          uncovered: Callable[[], tuple[str, ...]] | None = None,
+          came_from: Callable[[str], tuple[str, str] | None] | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -694,7 +695,11 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
 
     `uncovered`: a function giving the movable things with nothing on them (and not held), called only
     for "the top disk", "the disk on top", "the top one": of the kind, the one with nothing on it
-    (when several stacks have a top, the one in focus)."""
+    (when several stacks have a top, the one in focus).
+
+    `came_from(name)`: (relation, place) where the robot picked `name` up, or None; "put the oil back"
+    (or "put it back where it was") puts it there. Without it, a "back" with no place is refused
+    asking for the place."""
     if not isinstance(text, str) or not text.strip():
         raise LanguageError("empty instruction; an instruction starts with a verb: " + ", ".join(VERBS))
     lex = lexicon or Lexicon()
@@ -780,10 +785,22 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             raise LanguageError(
                 f"'{sideless[1]}' does not say which side or on what; say 'left of' or 'right of' (or on, in, down):"
                 f" put X left of Y, put X right of Y, put X on Y, put X in Y, put X down; got '{text}'")
-        if m is None and tidy(text).endswith(" back"):  # "put the wine back": where it was is not said
-            thing = _bare(rest.removesuffix(" back"))
-            raise LanguageError(f"'put ... back' needs where: put {thing} on Y, put {thing} in Y or put {thing} down"
-                                f" (e.g. 'put the {thing} back on the table'); got '{text}'")
+        # "put the wine back" (its "back" already dropped: rest is the thing), "... back where it was"
+        back = None if m is not None else rest if tidy(text).endswith(" back") else \
+            (b.group(1) if (b := _BACK.fullmatch(rest)) else None)
+        if m is not None and re.fullmatch(r"(?:its|their|the same) (?:place|spot|home)", m[2]):
+            back, m = m[0], None  # "put the rice back in its place" (its "back" dropped by then)
+        if back is not None:  # where it was is not said
+            said = _bare(back)
+            thing = obj(said, "object", movable=True) if came_from is not None else said
+            place = came_from(thing) if came_from is not None else None
+            if place is not None:
+                return Instruction("put", thing, place[0], place[1])
+            the = "" if said.lower() in PRONOUNS else "the "
+            why = (f"the robot has not picked up {thing} in this session, so it does not know where it was; "
+                   if came_from is not None else "")
+            raise LanguageError(f"'{text}': {why}'put ... back' needs where: put {said} on Y, put {said} in Y or put"
+                                f" {said} down (e.g. 'put {the}{said} back on the table')")
         if m is None:
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
@@ -966,6 +983,9 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
                         list(candidates))
 
 
+#: "X back", "X back where it was / where it came from / in its place / where you found it"
+_BACK = re.compile(r"(.+?) back(?: (?:to )?(?:where (?:it|they|you) (?:was|were|came from|belongs?|belong|found"
+                   r" (?:it|them)|got (?:it|them))|in (?:its|their) (?:place|spot)|to (?:its|their) (?:place|spot)))?")
 #: "top disk", "topmost disk", "uppermost one", "disk on top", "one on top" (tidied, article dropped)
 _TOP = re.compile(r"^(?:(?:very )?(?:top|topmost|top-most|uppermost|upper|highest) (.+)|(.+?) (?:on|at the) top"
                   r"(?: of the (?:stack|pile|tower))?)$")

@@ -132,6 +132,8 @@ class TeachingSession:
         self.it: str | None = None
         self.it_object: str | None = None
         self.it_fixture: str | None = None
+        #: where each thing was when the robot last picked it up (relation, place): what "put it back" means
+        self.came_from: dict[str, tuple[str, str]] = {}
 
     # -- lifecycle ------------------------------------------------------------------------------
     def start(self) -> str | None:
@@ -198,7 +200,7 @@ class TeachingSession:
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
                                 it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held),
-                                uncovered=self._uncovered)
+                                uncovered=self._uncovered, came_from=self.came_from.get)
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -210,6 +212,17 @@ class TeachingSession:
         if reason:
             return self._refuse(instruction.text, reason, before, started)
         return self._start(instruction, before, started, sim0)
+
+    def _remember_place(self, obj: str | None, place) -> None:
+        """Where `obj` lay before the pick (its perceived support): a fixture with the relation it takes
+        things by (a bin: in), or a flat-topped object (on)."""
+        w = self.world
+        if obj is None or not isinstance(place, str):
+            return
+        if place in w.fixtures and w.fixtures[place].spec.accepts:
+            self.came_from[obj] = (w.fixtures[place].spec.accepts[0], place)
+        elif place in w.objects and w.objects[place].spec.flat_top:
+            self.came_from[obj] = ("on", place)
 
     def _uncovered(self) -> tuple[str, ...]:
         """The things "the top disk" can be: not held, nothing stacked on them."""
@@ -281,6 +294,8 @@ class TeachingSession:
                     retries=outcome.retries, sim_time=self.world.sim_time - cur.sim0,
                     wall_time=time.time() - started, started_at=started, parent=cur.parent)
         self._store(step)
+        if instruction.verb == "pick up" and outcome.status == "success":
+            self._remember_place(instruction.obj, step.state_before.get(instruction.obj))
         self._undo.append(_Done(cur.snapshot, step))  # type: ignore[arg-type]
         if self.matcher is not None and cur.chosen_by == "instructor":
             self.matcher.observe(step.state_before, step.instruction)
