@@ -677,7 +677,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
           it_fixture: str | None = None, holding: tuple[str, ...] = (),
           focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = (),
           uncovered: Callable[[], tuple[str, ...]] | None = None,
-          came_from: Callable[[str], tuple[str, str] | None] | None = None) -> Instruction:
+          came_from: Callable[[str], tuple[str, str] | None] | None = None,
+          it_into: str | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -697,6 +698,9 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     for "the top disk", "the disk on top", "the top one": of the kind, the one with nothing on it
     (when several stacks have a top, the one in focus).
 
+    `it_into`: what was last poured or put into, stirred or moved to: "stir it" after "pour the oil into
+    the pan" is the pan, not the oil.
+
     `came_from(name)`: (relation, place) where the robot picked `name` up, or None; "put the oil back"
     (or "put it back where it was") puts it there. Without it, a "back" with no place is refused
     asking for the place."""
@@ -715,6 +719,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 meant = holding[0]  # "pour everything into the bowl": what the robot holds
             elif movable:
                 meant = it_object or (holding[0] if len(holding) == 1 else None)
+            elif verb == "stir" and it_into is not None:
+                meant = it_into
             else:
                 meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
             if meant is None:

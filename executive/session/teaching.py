@@ -132,6 +132,8 @@ class TeachingSession:
         self.it: str | None = None
         self.it_object: str | None = None
         self.it_fixture: str | None = None
+        #: what was last poured or put into, or stirred: what "stir it" means
+        self.it_into: str | None = None
         #: where each thing was when the robot last picked it up (relation, place): what "put it back" means
         self.came_from: dict[str, tuple[str, str]] = {}
 
@@ -200,7 +202,7 @@ class TeachingSession:
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
                                 it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held),
-                                uncovered=self._uncovered, came_from=self.came_from.get)
+                                uncovered=self._uncovered, came_from=self.came_from.get, it_into=self.it_into)
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -250,6 +252,10 @@ class TeachingSession:
         fixture = next((n for n in (instruction.ref, instruction.obj) if n in self.world.fixtures), None)
         if fixture is not None:
             self.it_fixture = fixture
+        if instruction.verb == "pour" or instruction.verb == "put" and instruction.relation == "in":
+            self.it_into = instruction.ref
+        elif instruction.verb in ("stir", "move to") and instruction.obj in self.world.objects:
+            self.it_into = instruction.obj  # stirred, or gone to (the bowl the robot now stands at)
         self.runner.submit(instruction)  # the next tick plans the motion and starts it
         return CommandResult(instruction.text, "running", None, None, instruction)
 
