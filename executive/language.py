@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import difflib
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 import re
 from dataclasses import dataclass, field
 
@@ -340,20 +340,29 @@ class Lexicon:
             return ranked[1][1] if len(ranked) == 3 else None
         return ranked[0][1] if order == "min" else ranked[-1][1]
 
-    def by_side(self, word: str) -> str | None:
+    def by_side(self, word: str, sides: Callable[[], Iterable[tuple[str, float]]] | None = None) -> str | None:
         """The fixture "the left bin" / "the right-hand bin" names: of the kind's fixtures, the one furthest to
-        that side seen from the robot's home; None when the words say no side or the two ends tie."""
+        that side seen from the robot's home; None when the words say no side or the two ends tie.
+        `sides`, a function giving (name, metres left of home) instead of the fixtures' own (called only
+        after a side word): the movable things where they lie now ("the leftmost box")."""
         low = " ".join(word.lower().split())
         side = next((w for w in sorted(SIDE_WORDS, key=len, reverse=True) if low.startswith(w + " ")), None)
         if side is None:
             return None
-        lateral = dict(self.sides)
-        ranked = sorted((lateral[n], n) for n in self.kind_of(low[len(side) + 1:]) if n in lateral)
-        if len(ranked) < 2 or abs(ranked[0][0] - ranked[-1][0]) < 0.05 or \
-                abs(ranked[-1][0] - ranked[-2][0]) < 0.05 and SIDE_WORDS[side] == "max" or \
-                abs(ranked[0][0] - ranked[1][0]) < 0.05 and SIDE_WORDS[side] == "min":
+        lateral = dict(self.sides if sides is None else sides())
+        ranked = sorted((lateral[n], n) for n in self.kind_of(low[len(side) + 1:], movable=sides is not None)
+                        if n in lateral)
+        if len(ranked) < 2 or abs(ranked[0][0] - ranked[-1][0]) < 0.05:
             return None
-        return ranked[-1][1] if SIDE_WORDS[side] == "max" else ranked[0][1]
+        if SIDE_WORDS[side] == "min":
+            ranked.reverse()
+        tied = [n for v, n in ranked if abs(v - ranked[-1][0]) < 0.05]
+        if len(tied) > 1:
+            if sides is not None:  # things side by side: only the instructor knows which
+                raise LanguageError(f"'{word}': {' and '.join(sorted(tied))} are about as far {side.split('-')[0]}"
+                                    f" (within 5 cm); say which, e.g. '{sorted(tied)[0]}'", sorted(tied))
+            return None
+        return ranked[-1][1]
 
     def spellings(self, name: str) -> tuple[str, ...]:
         """What a person's words for a thing may be in the world's spelling, most literal first: the words as
@@ -398,7 +407,8 @@ class Lexicon:
                 add(" ".join(words[:-1]))
             if len(words) == 2 and f"{words[1]} {words[0]}" in names:  # "the A bin": bin A
                 add(f"{words[1]} {words[0]}")
-            side = re.fullmatch(r"(.+?) (?:on|at|to) the (left|right)(?: hand)?(?: side)?(?: one)?", text)
+            side = re.fullmatch(r"(.+?) (?:on|at|to) the (?:far |very )?(left|right)(?: hand)?(?: side)?(?: one)?(?: end)?",
+                                text)
             if side:  # "the bin on the left": the left bin
                 add(f"{side.group(2)} {side.group(1)}")
         words_of_names = self._name_words
@@ -678,7 +688,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
           focus: Callable[[], tuple[tuple[str, ...], ...]] | tuple[tuple[str, ...], ...] = (),
           uncovered: Callable[[], tuple[str, ...]] | None = None,
           came_from: Callable[[str], tuple[str, str] | None] | None = None,
-          it_into: str | None = None) -> Instruction:
+          it_into: str | None = None,
+          lateral: Callable[[], Iterable[tuple[str, float]]] | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -700,6 +711,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
 
     `it_into`: what was last poured or put into, stirred or moved to: "stir it" after "pour the oil into
     the pan" is the pan, not the oil.
+
+    `lateral`: a function giving (movable thing, metres left of the robot's home) where each lies now,
+    called only for a side word before a kind of movable thing ("the leftmost box", "the box on the
+    right"): the one furthest to that side.
 
     `came_from(name)`: (relation, place) where the robot picked `name` up, or None; "put the oil back"
     (or "put it back where it was") puts it there. Without it, a "back" with no place is refused
@@ -757,7 +772,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 for spelled in lex.spellings(name):
                     if spelled in lex.lower_names() or lex._everyday(spelled) != spelled:
                         return lex.canonical(spelled, role, movable=movable)
-                    meant = _one_of_a_kind(lex, spelled, role, movable, focus, holding,
+                    meant = _one_of_a_kind(lex, spelled, role, movable, focus, holding, lateral=lateral,
                                            any_one=indefinite, skip_held=verb == "pick up", said=name, others=others)
                     if meant is not None:
                         return meant
@@ -951,7 +966,7 @@ def _moving_a_thing(text: str, t: str, lex: Lexicon) -> None:
 
 def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, holding: tuple[str, ...],
                    any_one: bool = False, skip_held: bool = False, said: str | None = None,
-                   others: tuple[str | None, ...] = ()) -> str | None:
+                   others: tuple[str | None, ...] = (), lateral=None) -> str | None:
     """What a word that is no name means when it names a kind: by a size word ("the small disk"), else
     the one of the kind in focus ("the plate" held); None when it names no kind (the caller's
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
@@ -960,7 +975,7 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     sized = lex.by_size(name, exclude=holding if skip_held else ())
     if sized is not None:
         return sized
-    sided = None if movable else lex.by_side(name)
+    sided = lex.by_side(name) if not movable else lex.by_side(name, lateral) if lateral is not None else None
     if sided is not None:
         return sided
     coloured = lex.by_colour(name, movable)

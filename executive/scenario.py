@@ -103,7 +103,7 @@ class _Shaped(_Strict):
         return v
 
 
-def _left_of_home(home: tuple[float, float, float], position: tuple[float, float]) -> float:
+def left_of_home(home: tuple[float, float, float], position: tuple[float, float]) -> float:
     """How far left of the robot at home (facing its yaw) a point lies, metres (negative: to its right)."""
     x, y, yaw = home
     return -math.sin(yaw) * (position[0] - x) + math.cos(yaw) * (position[1] - y)
@@ -405,7 +405,7 @@ class Scenario(_Strict):
             lex = Lexicon(objects=frozenset(self.object_names), fixtures=frozenset(self.fixture_names),
                           verbs=verbs, subtasks=frozenset(subtasks),
                           sizes=frozenset((o.name, o.size[0] * o.size[1] * o.size[2]) for o in self.objects),
-                          sides=frozenset((f.name, _left_of_home(self.robot.home, f.position)) for f in self.fixtures),
+                          sides=frozenset((f.name, left_of_home(self.robot.home, f.position)) for f in self.fixtures),
                           insides=frozenset(f.name for f in self.fixtures if "in" in f.accepts),
                           colours=frozenset((b.name, _colour_word(b.colour)) for b in [*self.objects, *self.fixtures]
                                             if _colour_word(b.colour)),

@@ -19,6 +19,7 @@ from executive.hw.perception import perceive
 from executive.hw.world import Snapshot, World
 from executive.language import LanguageError, is_undo, parse
 from executive.memory import Library
+from executive.scenario import left_of_home
 from executive.session.poses import pose_event, record_pose
 from executive.skills.run import SkillRun
 from executive.vocabulary import CALL_RE, Instruction, Step
@@ -202,7 +203,8 @@ class TeachingSession:
         try:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
                                 it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held),
-                                uncovered=self._uncovered, came_from=self.came_from.get, it_into=self.it_into)
+                                uncovered=self._uncovered, came_from=self.came_from.get, it_into=self.it_into,
+                                lateral=self._lateral)
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -225,6 +227,11 @@ class TeachingSession:
             self.came_from[obj] = (w.fixtures[place].spec.accepts[0], place)
         elif place in w.objects and w.objects[place].spec.flat_top:
             self.came_from[obj] = ("on", place)
+
+    def _lateral(self) -> tuple[tuple[str, float], ...]:
+        """Where the things not held lie now, metres left of the robot's home ("the leftmost box")."""
+        w, home = self.world, self.world.scenario.robot.home
+        return tuple((n, left_of_home(home, tuple(w.object_pose(n)[0][:2]))) for n in w.objects if w.holder_of(n) is None)
 
     def _uncovered(self) -> tuple[str, ...]:
         """The things "the top disk" can be: not held, nothing stacked on them."""
