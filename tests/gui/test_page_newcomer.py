@@ -344,3 +344,24 @@ def test_the_builder_says_what_to_do_in_the_kitchen(tmp_path, browser):
         if server is not None:
             server.close()
         daemon.close()
+
+
+def test_a_refusal_reads_the_same_after_a_reload(robot, browser):
+    """Found by reloading mid-demonstration: a typed instruction the robot refused read "REFUSED fly to
+    the moon: …" and, after the reload (the shared history), "ERROR refused: fly to the moon: …"."""
+    _daemon, server = robot
+    page = new_page(browser, server.url)
+    page.get_by_role("button", name="Start demonstration").click()
+    wait_log(page, lambda t: "started" in t)
+    box = page.get_by_role("textbox", name="Instruction")
+    box.fill("fly to the moon")
+    box.press("Enter")
+    entry = _log(page).locator("li", has_text="fly to the moon")
+    expect(entry).to_have_count(1, timeout=T)
+    before = entry.inner_text()
+    assert re.match(r"^REFUSED\s+fly to the moon: unknown verb", before, re.I), before
+    page.reload()
+    expect(_log(page).locator("li", has_text="started")).to_have_count(1, timeout=T)
+    expect(entry).to_have_count(1, timeout=T)
+    assert entry.inner_text() == before
+    page.context.close()

@@ -397,6 +397,10 @@ function onFeedback(msg, live) {
     if (i >= 0) { page.refusals.splice(i, 1); return; }  // this page's own refusal, already logged
   }
   let text = withoutCue(msg.text || "", msg.kind);
+  // a refusal the daemon published ("refused: …", no ref): shown as the sender's page shows its own
+  // (REFUSED, in the page's words), so it reads the same after a reload and on every page
+  const refusal = msg.kind === "error" && msg.ref === null && data.reason && /^refused: /.test(text);
+  if (refusal) text = plainly(text.slice("refused: ".length));
   if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
     text += " — the world was reset to the task's starting arrangement";
@@ -406,7 +410,7 @@ function onFeedback(msg, live) {
   if (msg.kind === "progress" && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).querySelector(".text").textContent = text;
   } else {
-    const row = addEntry(msg.kind, CUE_LABEL[msg.kind] || msg.kind, clip(text, 600));
+    const row = addEntry(msg.kind, refusal ? "refused" : CUE_LABEL[msg.kind] || msg.kind, clip(text, 600));
     if (msg.kind === "progress") page.progressRows.set(msg.ref, row);
     if (live && msg.kind === "error" && msg.ref === null && data.reason) {  // perhaps this page's refusal
       row.dataset.reason = data.reason; row.dataset.at = String(Date.now());
