@@ -365,3 +365,32 @@ def test_a_refusal_reads_the_same_after_a_reload(robot, browser):
     expect(entry).to_have_count(1, timeout=T)
     assert entry.inner_text() == before
     page.context.close()
+
+
+def test_on_a_phone_the_reply_is_seen_where_send_was_pressed(robot, browser):
+    """Found at 390x844: after Send the robot's answer went only to the log, a screen and more below the
+    Send button, so a newcomer saw nothing happen. The newest entry is now also said under Send (status
+    `Latest reply`), in view and not under the Pause/Resume/Stop bar; the log still has it."""
+    _daemon, server = robot
+    page = new_page(browser, server.url, width=390, height=844)
+    page.get_by_role("button", name="Start demonstration").click()
+    wait_log(page, lambda t: "started" in t)
+    box = page.get_by_role("textbox", name="Instruction")
+    box.fill("move to blue disk")
+    box.press("Enter")
+    reply = page.get_by_role("status", name="Latest reply")
+    expect(reply).to_contain_text(re.compile(r"^success\s+move to blue disk", re.I), timeout=T)
+    wait_log(page, lambda t: t.startswith("SUCCESS") and "move to blue disk" in t)
+    page.wait_for_timeout(300)  # a scroll into view takes a frame
+    assert _in_view(page, reply)
+    box.fill("fly to the moon")
+    box.press("Enter")
+    expect(reply).to_contain_text(re.compile(r"^refused\s+fly to the moon: unknown verb", re.I), timeout=T)
+    page.context.close()
+
+
+def _in_view(page, locator) -> bool:
+    """Wholly inside the viewport and above the fixed interrupt bar."""
+    box = locator.bounding_box()
+    bar = page.get_by_role("navigation", name="Interrupt the robot").bounding_box()
+    return box is not None and box["y"] >= 0 and box["y"] + box["height"] <= bar["y"]

@@ -306,6 +306,7 @@ async function sendInstruction() {
   // to draw and the page's main thread is idle when the ack arrives (clearing them at once cost a
   // forced style and layout in the click's task and a frame that the ack then waited behind, measured)
   const verdict = command(kind, { text, instructor: instructor() }, text);
+  verdict.then(() => requestAnimationFrame(() => $("reply").scrollIntoView({ block: "nearest" })));
   clearTimeout(completeTimer);  // a completion pending for the sent text would only ask the daemon in vain
   const builder = page.builder;
   await verdict;
@@ -409,6 +410,7 @@ function onFeedback(msg, live) {
   if (msg.kind === "help") text += data.options && data.options.length ? ` — options: ${data.options.join(" | ")}` : "";
   if (msg.kind === "progress" && page.progressRows.has(msg.ref)) {
     page.progressRows.get(msg.ref).querySelector(".text").textContent = text;
+    showReply(msg.kind, CUE_LABEL[msg.kind], text);
   } else {
     const row = addEntry(msg.kind, refusal ? "refused" : CUE_LABEL[msg.kind] || msg.kind, clip(text, 600));
     if (msg.kind === "progress") page.progressRows.set(msg.ref, row);
@@ -443,6 +445,7 @@ function addEntry(kind, label, text) {
   li.append(c, " ", t);
   log.append(li);
   while (log.children.length > 500) log.firstChild.remove();
+  showReply(kind, label, text);
   // follow the newest entry unless the reader scrolled up; scrolling waits for the next frame, so an
   // entry never forces a synchronous layout of the whole page (measured: ~15 ms on a loaded machine)
   if (page.followLog && !page.scrollPending) {
@@ -450,6 +453,15 @@ function addEntry(kind, label, text) {
     requestAnimationFrame(() => { page.scrollPending = false; log.scrollTop = log.scrollHeight; });
   }
   return li;
+}
+
+/** The newest log entry, said again under Send: on a phone the log is a screen and more below it. */
+function showReply(kind, label, text) {
+  const r = $("reply");
+  r.className = `status reply ${kind}`;
+  r.textContent = "";
+  const c = document.createElement("span"); c.className = "cue"; c.textContent = label;
+  r.append(c, " ", text);
 }
 
 function watchLogScroll() {
