@@ -394,3 +394,26 @@ def _in_view(page, locator) -> bool:
     box = locator.bounding_box()
     bar = page.get_by_role("navigation", name="Interrupt the robot").bounding_box()
     return box is not None and box["y"] >= 0 and box["y"] + box["height"] <= bar["y"]
+
+
+def test_pause_while_idle_says_what_it_means(robot, browser):
+    """Found pressing Pause on an idle robot: the log said only "ACK paused", though nothing was running,
+    and the next Start demonstration or instruction was refused as paused. The daemon's pause is kept
+    (it holds the robot still until Resume); the page now says so under it."""
+    _daemon, server = robot
+    page = new_page(browser, server.url)
+    expect(page.locator("#mode")).to_have_text("idle", timeout=T)
+    page.get_by_role("button", name="Pause").click()
+    expect(page.locator("#mode")).to_have_text("paused", timeout=T)
+    note = _log(page).locator("li", has_text="paused with nothing running")
+    expect(note).to_contain_text("until you press Resume", timeout=T)
+    page.get_by_role("button", name="Resume").click()
+    expect(page.locator("#mode")).to_have_text("idle", timeout=T)
+    page.get_by_role("button", name="Start demonstration").click()
+    wait_log(page, lambda t: "started" in t)
+    page.get_by_role("button", name="Pause").click()
+    expect(page.locator("#mode")).to_have_text("paused", timeout=T)
+    page.get_by_role("button", name="Resume").click()
+    expect(page.locator("#mode")).to_have_text("teaching (demonstration)", timeout=T)
+    expect(note).to_have_count(1)  # a demonstration paused is something paused: no note
+    page.context.close()

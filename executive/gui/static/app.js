@@ -875,7 +875,14 @@ function wire() {
     command("execute", { task, initial }, `run ${task}` + (initial ? " from the world as it is now" : ""));
   });
   for (const action of ["pause", "resume", "stop"]) {
-    $(action).addEventListener("click", () => command("interrupt", { action, instructor: instructor() }, action));
+    $(action).addEventListener("click", async () => {
+      const idle = page.mode === "idle";
+      const verdict = await command("interrupt", { action, instructor: instructor() }, action);
+      // the daemon pauses even an idle robot (nothing moves until Resume): say what that pause means
+      if (action === "pause" && idle && verdict.ok) {
+        addEntry("note", "note", "paused with nothing running: the robot takes no instruction, demonstration or run until you press Resume");
+      }
+    });
   }
   for (const dir of ["left", "ahead", "right"]) {
     $(`look-${dir}`).addEventListener("click", async () => {
