@@ -112,6 +112,10 @@ def test_a_demonstration_started_by_mistake_can_be_aborted(robot, browser):
     wait_log(page, lambda t: "started" in t)
     page.get_by_role("button", name="Start demonstration").click()
     expect(_log(page).locator("li", has_text="finish or abort it first")).to_have_count(1, timeout=T)
+    # said as the buttons to press (it read '({"action": "finish"} or {"action": "abort"})')
+    expect(_log(page).locator("li", has_text="finish or abort it first")).to_contain_text(
+        "press Finished or Abort demonstration")
+    expect(_log(page).locator("li", has_text="finish or abort it first")).not_to_contain_text('"action"')
     page.get_by_role("button", name="Abort demonstration").click()
     wait_log(page, lambda t: t.startswith("SUCCESS") and "aborted" in t)
     expect(page.locator("#mode")).to_have_text("idle", timeout=T)
@@ -360,10 +364,18 @@ def test_a_refusal_reads_the_same_after_a_reload(robot, browser):
     expect(entry).to_have_count(1, timeout=T)
     before = entry.inner_text()
     assert re.match(r"^REFUSED\s+fly to the moon: unknown verb", before, re.I), before
+    # Undo with nothing done: the daemon publishes it as "undo refused: …" (it read "ERROR undo refused: …")
+    page.get_by_role("button", name="Undo", exact=True).click()
+    undo = _log(page).locator("li", has_text="nothing to undo")
+    expect(undo).to_have_count(1, timeout=T)
+    undo_before = undo.inner_text()
+    assert re.match(r"^REFUSED\s+undo: nothing to undo", undo_before, re.I), undo_before
     page.reload()
     expect(_log(page).locator("li", has_text="started")).to_have_count(1, timeout=T)
     expect(entry).to_have_count(1, timeout=T)
     assert entry.inner_text() == before
+    expect(undo).to_have_count(1, timeout=T)
+    assert undo.inner_text() == undo_before
     page.context.close()
 
 

@@ -109,6 +109,7 @@ const PLAIN = [
   [/send \{"action": "start"[^}]*\} first(?: \(got '[^']*'\))?/g, "press Start demonstration first"],
   [/run `executive learn ([^`]+)` first/g, "teach it first: press Start demonstration, instruct the robot until the task is done, then press Finished (the robot learns from it), then Run task"],
   [/send interrupt resume \(or stop\) first/g, "press Resume (or Stop) first"],
+  [/finish or abort it first \(\{"action": "finish"\} or \{"action": "abort"\}\)/g, "finish or abort it first (press Finished or Abort demonstration)"],
   [/; it is one key chunk \(use /g, " (use "],
   [/send a correction \(l3d\/[^)]*\) or an interrupt instead/g, "answer its question with one of its options, or press Stop first"],
 ];
@@ -400,8 +401,10 @@ function onFeedback(msg, live) {
   let text = withoutCue(msg.text || "", msg.kind);
   // a refusal the daemon published ("refused: …", no ref): shown as the sender's page shows its own
   // (REFUSED, in the page's words), so it reads the same after a reload and on every page
-  const refusal = msg.kind === "error" && msg.ref === null && data.reason && /^refused: /.test(text);
-  if (refusal) text = plainly(text.slice("refused: ".length));
+  // ("refused: TEXT: why", "undo refused: why": the same as the sender's "TEXT: why", "undo: why")
+  const refused = /^(?:(\w+) )?refused: /;
+  const refusal = msg.kind === "error" && msg.ref === null && data.reason && refused.test(text);
+  if (refusal) text = plainly(text.replace(refused, (_, what) => (what ? `${what}: ` : "")));
   if (instr && !text.includes(instr)) text = `${instr} — ${text}`;
   if (msg.kind === "success" && data.record && /started$/.test(msg.text)) {
     text += " — the world was reset to the task's starting arrangement";
