@@ -194,6 +194,10 @@ class Lexicon:
         return frozenset(w for n in self._by_lower for w in n.split(" "))
 
     @functools.cached_property
+    def _object_words(self) -> frozenset[str]:
+        return frozenset(w for n in self._objects_by_lower for w in n.split(" "))
+
+    @functools.cached_property
     def _rooms(self) -> dict[str, tuple[str, ...]]:
         return {r.lower(): fixtures for r, fixtures in self.rooms}
 
@@ -320,17 +324,19 @@ class Lexicon:
         names = self.lower_names(movable)
         return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
 
-    def by_size(self, word: str, exclude: tuple[str, ...] = ()) -> str | None:
+    def by_size(self, word: str, exclude: tuple[str, ...] = (), movable: bool = False) -> str | None:
         """The object "the smallest disk", "the big bowl", "the middle disk" names: the one of the kind
         with the extreme (or, of exactly three, the middle) size; None when the words say no such thing
-        or sizes tie."""
+        or sizes tie. `movable` (a slot only a movable thing fills, "pick up the middle one"): a fixture's
+        word ("middle peg") does not take the size word away."""
         adjective, _, kind = " ".join(word.lower().split()).partition(" ")
         order = SIZE_WORDS.get(adjective)
         if order is None or not kind:
             return None
         sizes = self._sizes
-        if kind in ("one", "ones", "thing") and adjective in self._name_words:
-            return None  # "the middle one" with a middle peg: the name's word wins
+        words = self._object_words if movable else self._name_words
+        if kind in ("one", "ones", "thing") and adjective in words:
+            return None  # "the middle one" with a middle peg: the name's word wins (where a peg can be meant)
         members = tuple(sorted(sizes)) if kind in ("one", "ones", "thing") else self.kind_of(kind, movable=True)
         # "the biggest one": of every object; `exclude`: not what the robot already holds when picking up
         ranked = sorted((sizes[n], n) for n in members if n in sizes and n not in exclude)
@@ -761,7 +767,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             top = _TOP.match(name.lower()) if uncovered is not None else None
             if pool and top and name.lower() not in lex.lower_names():
                 meant = _on_top(lex, top.group(1) or top.group(2), name, role, focus, uncovered,
-                                held=holding if verb == "put" else ())
+                                held=holding if verb == "put" and role == "object" else ())
                 if meant is not None:
                     return meant
             if pool and name.lower() not in lex.lower_names():
@@ -972,7 +978,7 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
     `any_one` (the instructor said "a cup"): the first of the kind in the nearest tier that has any;
     `skip_held` (picking up): what the robot already holds is not what it is asked to pick up."""
-    sized = lex.by_size(name, exclude=holding if skip_held else ())
+    sized = lex.by_size(name, exclude=holding if skip_held else (), movable=movable)
     if sized is not None:
         return sized
     sided = lex.by_side(name) if not movable else lex.by_side(name, lateral) if lateral is not None else None
