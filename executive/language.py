@@ -747,6 +747,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
             if meant is None:
                 raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
                                     f" none was named yet; say which {role}: e.g. {_example(verb)}")
+            elif verb == "chop" and it_object is not None:
+                meant = it_object  # "put the mushrooms on the cutting board", "chop them": the food, not the board
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
