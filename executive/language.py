@@ -570,7 +570,7 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^put back (.+)$", r"put \1"),  # put back the oil on the shelf
     (r"^put (.+?) back( (?:on|onto|in|into|inside|on top of|down)\b.*)?$", r"put \1\2"),  # put the oil back on …
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
-    (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
+    (r"^drop ((?:(?! (?:on|in|onto|into|inside)(?: |$)).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
     (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
     (r"^pour " + _AMOUNT_TAIL + r" (into|in|onto) (.+)$", r"pour it \2 \3 \1"),  # pour 1 cup into the pan (held)
@@ -742,13 +742,13 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 meant = it_object or (holding[0] if len(holding) == 1 else None)
             elif verb == "stir" and it_into is not None:
                 meant = it_into
+            elif verb == "chop" and it_object is not None:
+                meant = it_object  # "put the mushrooms on the cutting board", "chop them": the food, not the board
             else:
                 meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
             if meant is None:
                 raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
                                     f" none was named yet; say which {role}: e.g. {_example(verb)}")
-            elif verb == "chop" and it_object is not None:
-                meant = it_object  # "put the mushrooms on the cutting board", "chop them": the food, not the board
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
@@ -830,7 +830,32 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                    if came_from is not None else "")
             raise LanguageError(f"'{text}': {why}'put ... back' needs where: put {said} on Y, put {said} in Y or put"
                                 f" {said} down (e.g. 'put {the}{said} back on the table')")
-        if m is None:
+        dangling = next((w for w in sorted(RELATION_SYNONYMS, key=len, reverse=True) if rest.endswith(" " + w)), None)
+        if dangling is not None and m is not None and m[2].lower() in lex.lower_names():
+            dangling = None  # a name that ends in a relation word (were a world to have one)
+        if m is None or dangling is not None:
+            if dangling is not None:  # "drop it in", "put the cup on (top of)": the place left unsaid
+                said = _bare(rest[: -len(dangling) - 1])
+                try:
+                    thing = obj(said, "object", movable=True)
+                except LanguageError:
+                    thing = said
+                rel = RELATION_SYNONYMS[dangling]
+                if rel == "in" and not lex.insides:
+                    rel = "on"  # nothing here takes things in (pegs): what is on
+                places = sorted(lex.insides) if rel == "in" else sorted(n for n in lex.fixtures if n not in lex.insides)
+                examples = [f"put {thing} {rel} {p}" for p in places[:3]]
+                raise LanguageError(f"'{text}' says '{dangling}' but not {dangling} what; name the place: put {thing} {rel} Y"
+                                    + (f", e.g. '{examples[0]}'" if examples else ""), examples)
+            try:
+                fixed = obj(_bare(rest), "object") if rest and lex.names else None
+            except LanguageError:
+                fixed = None
+            if fixed is not None and fixed in lex.fixtures:  # "set the table": the task, not a thing to put
+                thing = sorted(lex.objects)[0] if lex.objects else "X"
+                raise LanguageError(f"'{text}': {fixed} is no thing to put (it stays where it is); the robot is taught a"
+                                    f" task one step at a time, each moving one thing, e.g. 'pick up {thing}', then"
+                                    f" 'put {thing} on {fixed}'", [f"pick up {thing}"])
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
                 f" got '{text}'")
