@@ -695,7 +695,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
           uncovered: Callable[[], tuple[str, ...]] | None = None,
           came_from: Callable[[str], tuple[str, str] | None] | None = None,
           it_into: str | None = None,
-          lateral: Callable[[], Iterable[tuple[str, float]]] | None = None) -> Instruction:
+          lateral: Callable[[], Iterable[tuple[str, float]]] | None = None,
+          used: tuple[str, ...] | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -721,6 +722,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     `lateral`: a function giving (movable thing, metres left of the robot's home) where each lies now,
     called only for a side word before a kind of movable thing ("the leftmost box", "the box on the
     right"): the one furthest to that side.
+
+    `used`: the movable things last worked on (picked up, put, poured), what "another cup" in a slot for a
+    movable thing is not; a thing only gone to ("move to cup 3", "pick up another cup") is not used, so it
+    may be the other one. None: the things named last stand for it.
 
     `came_from(name)`: (relation, place) where the robot picked `name` up, or None; "put the oil back"
     (or "put it back where it was") puts it there. Without it, a "back" with no place is refused
@@ -753,7 +758,19 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
             # "another cup", "the other bin": not the one just used
-            others = (it, it_object, it_fixture) if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            others = ((it, it_object, it_fixture) if used is None or not movable else used) \
+                if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            if others and name.lower() not in lex.lower_names():
+                name = re.sub(r"^(?:the |that )?other ", "", name, flags=re.I)  # "the other fork": a fork, not that one
+                if name.lower() in ("one", "ones") or name.lower().endswith((" one", " ones")):
+                    last = next((n for n in others if n in pool), None)  # "the other one": of the kind just used
+                    words = last.split(" ") if last is not None else []
+                    kind = next((k for k in [" ".join(words[i:]) for i in range(1, len(words))]
+                                 + [" ".join(words[:i]) for i in range(len(words) - 1, 0, -1)]
+                                 if not k.split(" ")[-1].isdigit() and last in lex.kind_of(k, movable)
+                                 and len(lex.kind_of(k, movable)) > 1), None)
+                    if kind is not None:
+                        name = re.sub(r"\bones?$", kind, name)
             several = re.match(r"^(?:both(?: of)?(?: the)?|all(?: of)?(?: the)?|(?:the )?(?:"
                                + "|".join(w for w in NUMBER_WORDS if NUMBER_WORDS[w] > 1) + r"|[2-9]|\d\d+))"
                                r" (\S.*?s)$", name.lower())
@@ -773,7 +790,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 if meant is not None:
                     return meant
             if pool and name.lower() not in lex.lower_names():
-                room = lex._rooms.get(name.lower())
+                room = lex._rooms.get(name.lower()) if not others else None  # "the other kitchen": of two kitchen things
                 if room is not None:
                     raise LanguageError(f"'{name}' is a room, not a place to {verb} by itself; name something in it:"
                                         f" {', '.join(room)} (e.g. '{verb} {room[0]}')", list(room))
@@ -1017,8 +1034,8 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     candidates = coloured or lex.kind_of(name, movable)
     if len(candidates) < 2:
         return None
-    tiers = (focus() if callable(focus) else focus) if focus else ()
-    if skip_held or others:  # picking up: not what it holds; "another": not the one named last either
+    tiers = seen = (focus() if callable(focus) else focus) if focus else ()
+    if skip_held or others:  # picking up: not what it holds; "another": not the one just used either
         tiers = tuple(tuple(n for n in tier if n not in (holding if skip_held else ()) and n not in others)
                       for tier in tiers)
     rest = [n for n in candidates if n not in others]
@@ -1028,6 +1045,17 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     if meant is not None:
         return meant
     if skip_held and tiers and not any(n in tier for tier in tiers for n in candidates):
+        here = [n for n in candidates if any(n in tier for tier in (seen[0], seen[-1]))]  # in hand or in reach
+        elsewhere = [n for n in candidates if n not in here]
+        if here and elsewhere:  # "another plate" with only the one just taken in reach: not "none is here"
+            held_here = [n for n in here if n in holding]
+            used_here = [n for n in here if n not in holding]
+            why = " and ".join(([f"the robot holds {' and '.join(held_here)}"] if held_here else [])
+                               + ([f"{' and '.join(used_here)} {'was' if len(used_here) == 1 else 'were'} just used"]
+                                  if used_here else []))
+            raise LanguageError(f"{' and '.join(here)} {'is' if len(here) == 1 else 'are'} the only"
+                                f" {name if len(here) == 1 else name + 's'} here: {why}; move to another first,"
+                                f" e.g. 'move to {elsewhere[0]}'", elsewhere)
         raise LanguageError(f"none of {', '.join(candidates)} is in the robot's hands or within its reach here;"
                             f" move to one first, e.g. 'move to {candidates[0]}'", list(candidates))
     held = [n for n in candidates if n in holding]

@@ -133,6 +133,8 @@ class TeachingSession:
         self.it: str | None = None
         self.it_object: str | None = None
         self.it_fixture: str | None = None
+        #: the movable thing last picked up, put, poured or worked on (not only gone to): what "another" is not
+        self.it_used: str | None = None
         #: what was last poured or put into, or stirred: what "stir it" means
         self.it_into: str | None = None
         #: where each thing was when the robot last picked it up (relation, place): what "put it back" means
@@ -204,7 +206,7 @@ class TeachingSession:
             instruction = parse(text, self.world.scenario.lexicon(), it=self.it, it_object=self.it_object,
                                 it_fixture=self.it_fixture, holding=held, focus=lambda: self._focus(held),
                                 uncovered=self._uncovered, came_from=self.came_from.get, it_into=self.it_into,
-                                lateral=self._lateral)
+                                lateral=self._lateral, used=(self.it_used,) if self.it_used else ())
         except LanguageError as exc:
             return self._refuse(text, str(exc), before, started)
         if instruction.verb == "done":
@@ -256,6 +258,8 @@ class TeachingSession:
             self.it = named
         if instruction.obj in self.world.objects:
             self.it_object = instruction.obj
+            if instruction.verb != "move to":
+                self.it_used = instruction.obj
         fixture = next((n for n in (instruction.ref, instruction.obj) if n in self.world.fixtures), None)
         if fixture is not None:
             self.it_fixture = fixture
