@@ -880,6 +880,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         rel = RELATION_SYNONYMS[rel]
         return Instruction("put", obj(x, "object", movable=True), rel, obj(y, "reference"))
     if verb == "pour":
+        held_in = re.match(r"^(.+?) (?:from|out of) (?:the |your |a )?(.+?) ((?:into|in|onto) .+)$", rest)
+        if held_in and lex.names:  # "pour the mushrooms from the pan into the bowl": the pan is what is poured
+            try:
+                rest = f"{obj(held_in.group(2), 'source', movable=True)} {held_in.group(3)}"
+            except LanguageError:  # "pour the oil out of the bottle into the pan": the bottle is the oil's
+                rest = f"{held_in.group(1)} {held_in.group(3)}"
         m = re.match(r"^(.+?) (?:into|in|onto) (.+?) " + _AMOUNT_TAIL + "$", rest)
         if not m:
             m2 = re.match(r"^(.+?) (?:into|in|onto) (.+)$", rest)
