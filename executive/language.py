@@ -783,6 +783,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                     raise LanguageError(f"'{name}' is several things; the robot takes one per instruction: say which,"
                                         f" e.g. {example}{each}", [one])
             name = _bare(name)  # the scenario's own name wins over dropping an article
+            if name.lower() in SIZE_WORDS and name.lower() not in lex.lower_names():
+                name = f"{name} one"  # "pick up the smallest": the smallest one
             top = _TOP.match(name.lower()) if uncovered is not None else None
             if pool and top and name.lower() not in lex.lower_names():
                 meant = _on_top(lex, top.group(1) or top.group(2), name, role, focus, uncovered,

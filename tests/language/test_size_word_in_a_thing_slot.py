@@ -91,3 +91,23 @@ def test_put_it_on_the_top_disk_is_the_top_of_the_stack_in_front_not_the_one_hel
                 assert s.command(f"put it on {src}").status == "success"
             assert {d: world.support(d) for d in SIZE} == {d: p for p, ds in pegs.items() for d in ds}
         assert said_top >= 3
+
+
+@pytest.mark.parametrize("scenario", WORLDS)
+def test_a_size_word_alone_is_that_size_of_one(scenario):
+    """'pick up the smallest' was "unknown object 'smallest'": the size word with no noun after it."""
+    lex = load_scenario(scenario).lexicon()
+    for word in SIZE_WORDS:
+        for said in (f"pick up the {word}", f"grab the {word} please", f"move to the {word}"):
+            verb = said.split(" the ")[0]
+            try:
+                expected = parse(f"{verb} the {word} one", lex).text
+            except Exception as exc:  # refused alike: with the same reason
+                with pytest.raises(type(exc)) as err:
+                    parse(said, lex)
+                assert "unknown object 'smallest'" not in str(err.value)
+                continue
+            assert parse(said, lex).text == expected, said
+    if scenario == "hanoi":
+        assert parse("pick up the smallest", lex).obj == "blue disk"
+        assert parse("take the largest", lex).obj == "red disk"
