@@ -737,7 +737,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
         if not name:
-            raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
+            raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb, lex)}")
         pool = lex.objects if movable else lex.names
         if name.lower() in PRONOUNS and name.lower() not in lex.lower_names():
             if movable and (name.lower() in ("everything", "it all", "all of it") or role == "source") \
@@ -753,7 +753,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
             if meant is None:
                 raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
-                                    f" none was named yet; say which {role}: e.g. {_example(verb)}")
+                                    f" none was named yet; say which {role}: e.g. {_example(verb, lex)}")
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
@@ -1161,7 +1161,17 @@ def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | Sub
     return parse(text, lexicon)
 
 
-def _example(verb: str) -> str:
+def _example(verb: str, lex: Lexicon | None = None) -> str:
+    """An instruction with `verb`, in this world's names where it has them ("put blue box in bin A", not a
+    cup on a table in a world with neither)."""
+    objects, fixtures = (sorted(lex.objects), sorted(lex.fixtures)) if lex is not None else ([], [])
+    if verb == "move to" and fixtures:
+        return f"move to {fixtures[0]}"
+    if verb == "pick up" and objects:
+        return f"pick up {objects[0]}"
+    if verb == "put" and objects and fixtures:
+        bins = sorted(n for n in lex.insides if n in lex.fixtures)
+        return f"put {objects[0]} in {bins[0]}" if bins else f"put {objects[0]} on {fixtures[0]}"
     return {
         "move to": "move to table", "pick up": "pick up cup", "put": "put cup on table",
         "pour": "pour olive oil into sauce pan 2 tbsp", "stir": "stir sauce pan",
