@@ -194,6 +194,10 @@ class Lexicon:
         return frozenset(w for n in self._by_lower for w in n.split(" "))
 
     @functools.cached_property
+    def _object_words(self) -> frozenset[str]:
+        return frozenset(w for n in self._objects_by_lower for w in n.split(" "))
+
+    @functools.cached_property
     def _rooms(self) -> dict[str, tuple[str, ...]]:
         return {r.lower(): fixtures for r, fixtures in self.rooms}
 
@@ -320,17 +324,19 @@ class Lexicon:
         names = self.lower_names(movable)
         return tuple(sorted(n for key, n in names.items() if key.startswith(low + " ") or key.endswith(" " + low)))
 
-    def by_size(self, word: str, exclude: tuple[str, ...] = ()) -> str | None:
+    def by_size(self, word: str, exclude: tuple[str, ...] = (), movable: bool = False) -> str | None:
         """The object "the smallest disk", "the big bowl", "the middle disk" names: the one of the kind
         with the extreme (or, of exactly three, the middle) size; None when the words say no such thing
-        or sizes tie."""
+        or sizes tie. `movable` (a slot only a movable thing fills, "pick up the middle one"): a fixture's
+        word ("middle peg") does not take the size word away."""
         adjective, _, kind = " ".join(word.lower().split()).partition(" ")
         order = SIZE_WORDS.get(adjective)
         if order is None or not kind:
             return None
         sizes = self._sizes
-        if kind in ("one", "ones", "thing") and adjective in self._name_words:
-            return None  # "the middle one" with a middle peg: the name's word wins
+        words = self._object_words if movable else self._name_words
+        if kind in ("one", "ones", "thing") and adjective in words:
+            return None  # "the middle one" with a middle peg: the name's word wins (where a peg can be meant)
         members = tuple(sorted(sizes)) if kind in ("one", "ones", "thing") else self.kind_of(kind, movable=True)
         # "the biggest one": of every object; `exclude`: not what the robot already holds when picking up
         ranked = sorted((sizes[n], n) for n in members if n in sizes and n not in exclude)
@@ -564,7 +570,7 @@ _REPHRASE: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(a), b) fo
     (r"^put back (.+)$", r"put \1"),  # put back the oil on the shelf
     (r"^put (.+?) back( (?:on|onto|in|into|inside|on top of|down)\b.*)?$", r"put \1\2"),  # put the oil back on …
     (r"^(?:turn|switch) (?!on\b|off\b)(.+?) (on|off)$", r"turn \2 \1"),  # turn the stove on
-    (r"^drop ((?:(?! (?:on|in|onto|into|inside) ).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
+    (r"^drop ((?:(?! (?:on|in|onto|into|inside)(?: |$)).)+?)(?: down)?$", r"put \1 down"),  # drop the cup
     (r"^pour " + _AMOUNT_TAIL + r" (?:of )?(.+?) (?:into|in) (.+)$", r"pour \2 into \3 \1"),
     (r"^pour (everything|it all|all of it|them all) (into|in|onto) (.+)$", r"pour \1 \2 \3 all"),
     (r"^pour " + _AMOUNT_TAIL + r" (into|in|onto) (.+)$", r"pour it \2 \3 \1"),  # pour 1 cup into the pan (held)
@@ -689,7 +695,8 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
           uncovered: Callable[[], tuple[str, ...]] | None = None,
           came_from: Callable[[str], tuple[str, str] | None] | None = None,
           it_into: str | None = None,
-          lateral: Callable[[], Iterable[tuple[str, float]]] | None = None) -> Instruction:
+          lateral: Callable[[], Iterable[tuple[str, float]]] | None = None,
+          used: tuple[str, ...] | None = None) -> Instruction:
     """Read one instruction. Raises LanguageError with what was wrong and what would be valid.
 
     A pronoun (PRONOUNS) in a name slot stands for what the instructor named last (the caller keeps
@@ -716,6 +723,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
     called only for a side word before a kind of movable thing ("the leftmost box", "the box on the
     right"): the one furthest to that side.
 
+    `used`: the movable things last worked on (picked up, put, poured), what "another cup" in a slot for a
+    movable thing is not; a thing only gone to ("move to cup 3", "pick up another cup") is not used, so it
+    may be the other one. None: the things named last stand for it.
+
     `came_from(name)`: (relation, place) where the robot picked `name` up, or None; "put the oil back"
     (or "put it back where it was") puts it there. Without it, a "back" with no place is refused
     asking for the place."""
@@ -726,7 +737,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
 
     def obj(name: str, role: str = "object", movable: bool = False) -> str:
         if not name:
-            raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb)}")
+            raise LanguageError(f"'{verb}' needs {('an ' if role[0] in 'aeiou' else 'a ')}{role}: e.g. {_example(verb, lex)}")
         pool = lex.objects if movable else lex.names
         if name.lower() in PRONOUNS and name.lower() not in lex.lower_names():
             if movable and (name.lower() in ("everything", "it all", "all of it") or role == "source") \
@@ -736,16 +747,30 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                 meant = it_object or (holding[0] if len(holding) == 1 else None)
             elif verb == "stir" and it_into is not None:
                 meant = it_into
+            elif verb == "chop" and it_object is not None:
+                meant = it_object  # "put the mushrooms on the cutting board", "chop them": the food, not the board
             else:
                 meant = (it_fixture or it) if verb in FIXTURE_VERBS else it
             if meant is None:
                 raise LanguageError(f"'{name}' stands for the {'object' if movable else 'thing'} named last, and"
-                                    f" none was named yet; say which {role}: e.g. {_example(verb)}")
+                                    f" none was named yet; say which {role}: e.g. {_example(verb, lex)}")
             name = meant
         if not pool or name.lower() not in lex.lower_names(movable):
             indefinite = name.lower().split(" ", 1)[0] in INDEFINITE
             # "another cup", "the other bin": not the one just used
-            others = (it, it_object, it_fixture) if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            others = ((it, it_object, it_fixture) if used is None or not movable else used) \
+                if re.match(r"(?:another|(?:the |that )?other) ", name.lower()) else ()
+            if others and name.lower() not in lex.lower_names():
+                name = re.sub(r"^(?:the |that )?other ", "", name, flags=re.I)  # "the other fork": a fork, not that one
+                if name.lower() in ("one", "ones") or name.lower().endswith((" one", " ones")):
+                    last = next((n for n in others if n in pool), None)  # "the other one": of the kind just used
+                    words = last.split(" ") if last is not None else []
+                    kind = next((k for k in [" ".join(words[i:]) for i in range(1, len(words))]
+                                 + [" ".join(words[:i]) for i in range(len(words) - 1, 0, -1)]
+                                 if not k.split(" ")[-1].isdigit() and last in lex.kind_of(k, movable)
+                                 and len(lex.kind_of(k, movable)) > 1), None)
+                    if kind is not None:
+                        name = re.sub(r"\bones?$", kind, name)
             several = re.match(r"^(?:both(?: of)?(?: the)?|all(?: of)?(?: the)?|(?:the )?(?:"
                                + "|".join(w for w in NUMBER_WORDS if NUMBER_WORDS[w] > 1) + r"|[2-9]|\d\d+))"
                                r" (\S.*?s)$", name.lower())
@@ -758,14 +783,16 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                     raise LanguageError(f"'{name}' is several things; the robot takes one per instruction: say which,"
                                         f" e.g. {example}{each}", [one])
             name = _bare(name)  # the scenario's own name wins over dropping an article
+            if name.lower() in SIZE_WORDS and name.lower() not in lex.lower_names():
+                name = f"{name} one"  # "pick up the smallest": the smallest one
             top = _TOP.match(name.lower()) if uncovered is not None else None
             if pool and top and name.lower() not in lex.lower_names():
                 meant = _on_top(lex, top.group(1) or top.group(2), name, role, focus, uncovered,
-                                held=holding if verb == "put" else ())
+                                held=holding if verb == "put" and role == "object" else ())
                 if meant is not None:
                     return meant
             if pool and name.lower() not in lex.lower_names():
-                room = lex._rooms.get(name.lower())
+                room = lex._rooms.get(name.lower()) if not others else None  # "the other kitchen": of two kitchen things
                 if room is not None:
                     raise LanguageError(f"'{name}' is a room, not a place to {verb} by itself; name something in it:"
                                         f" {', '.join(room)} (e.g. '{verb} {room[0]}')", list(room))
@@ -822,7 +849,32 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                    if came_from is not None else "")
             raise LanguageError(f"'{text}': {why}'put ... back' needs where: put {said} on Y, put {said} in Y or put"
                                 f" {said} down (e.g. 'put {the}{said} back on the table')")
-        if m is None:
+        dangling = next((w for w in sorted(RELATION_SYNONYMS, key=len, reverse=True) if rest.endswith(" " + w)), None)
+        if dangling is not None and m is not None and m[2].lower() in lex.lower_names():
+            dangling = None  # a name that ends in a relation word (were a world to have one)
+        if m is None or dangling is not None:
+            if dangling is not None:  # "drop it in", "put the cup on (top of)": the place left unsaid
+                said = _bare(rest[: -len(dangling) - 1])
+                try:
+                    thing = obj(said, "object", movable=True)
+                except LanguageError:
+                    thing = said
+                rel = RELATION_SYNONYMS[dangling]
+                if rel == "in" and not lex.insides:
+                    rel = "on"  # nothing here takes things in (pegs): what is on
+                places = sorted(lex.insides) if rel == "in" else sorted(n for n in lex.fixtures if n not in lex.insides)
+                examples = [f"put {thing} {rel} {p}" for p in places[:3]]
+                raise LanguageError(f"'{text}' says '{dangling}' but not {dangling} what; name the place: put {thing} {rel} Y"
+                                    + (f", e.g. '{examples[0]}'" if examples else ""), examples)
+            try:
+                fixed = obj(_bare(rest), "object") if rest and lex.names else None
+            except LanguageError:
+                fixed = None
+            if fixed is not None and fixed in lex.fixtures:  # "set the table": the task, not a thing to put
+                thing = sorted(lex.objects)[0] if lex.objects else "X"
+                raise LanguageError(f"'{text}': {fixed} is no thing to put (it stays where it is); the robot is taught a"
+                                    f" task one step at a time, each moving one thing, e.g. 'pick up {thing}', then"
+                                    f" 'put {thing} on {fixed}'", [f"pick up {thing}"])
             raise LanguageError(
                 f"'put' needs a relation: put X on Y, put X in Y, put X down, put X left of Y, put X right of Y;"
                 f" got '{text}'")
@@ -830,6 +882,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
         rel = RELATION_SYNONYMS[rel]
         return Instruction("put", obj(x, "object", movable=True), rel, obj(y, "reference"))
     if verb == "pour":
+        held_in = re.match(r"^(.+?) (?:from|out of) (?:the |your |a )?(.+?) ((?:into|in|onto) .+)$", rest)
+        if held_in and lex.names:  # "pour the mushrooms from the pan into the bowl": the pan is what is poured
+            try:
+                rest = f"{obj(held_in.group(2), 'source', movable=True)} {held_in.group(3)}"
+            except LanguageError:  # "pour the oil out of the bottle into the pan": the bottle is the oil's
+                rest = f"{held_in.group(1)} {held_in.group(3)}"
         m = re.match(r"^(.+?) (?:into|in|onto) (.+?) " + _AMOUNT_TAIL + "$", rest)
         if not m:
             m2 = re.match(r"^(.+?) (?:into|in|onto) (.+)$", rest)
@@ -972,7 +1030,7 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     `canonical` then says what is valid). A kind focus does not settle is refused, listing it.
     `any_one` (the instructor said "a cup"): the first of the kind in the nearest tier that has any;
     `skip_held` (picking up): what the robot already holds is not what it is asked to pick up."""
-    sized = lex.by_size(name, exclude=holding if skip_held else ())
+    sized = lex.by_size(name, exclude=holding if skip_held else (), movable=movable)
     if sized is not None:
         return sized
     sided = lex.by_side(name) if not movable else lex.by_side(name, lateral) if lateral is not None else None
@@ -984,8 +1042,8 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     candidates = coloured or lex.kind_of(name, movable)
     if len(candidates) < 2:
         return None
-    tiers = (focus() if callable(focus) else focus) if focus else ()
-    if skip_held or others:  # picking up: not what it holds; "another": not the one named last either
+    tiers = seen = (focus() if callable(focus) else focus) if focus else ()
+    if skip_held or others:  # picking up: not what it holds; "another": not the one just used either
         tiers = tuple(tuple(n for n in tier if n not in (holding if skip_held else ()) and n not in others)
                       for tier in tiers)
     rest = [n for n in candidates if n not in others]
@@ -995,6 +1053,17 @@ def _one_of_a_kind(lex: Lexicon, name: str, role: str, movable: bool, focus, hol
     if meant is not None:
         return meant
     if skip_held and tiers and not any(n in tier for tier in tiers for n in candidates):
+        here = [n for n in candidates if any(n in tier for tier in (seen[0], seen[-1]))]  # in hand or in reach
+        elsewhere = [n for n in candidates if n not in here]
+        if here and elsewhere:  # "another plate" with only the one just taken in reach: not "none is here"
+            held_here = [n for n in here if n in holding]
+            used_here = [n for n in here if n not in holding]
+            why = " and ".join(([f"the robot holds {' and '.join(held_here)}"] if held_here else [])
+                               + ([f"{' and '.join(used_here)} {'was' if len(used_here) == 1 else 'were'} just used"]
+                                  if used_here else []))
+            raise LanguageError(f"{' and '.join(here)} {'is' if len(here) == 1 else 'are'} the only"
+                                f" {name if len(here) == 1 else name + 's'} here: {why}; move to another first,"
+                                f" e.g. 'move to {elsewhere[0]}'", elsewhere)
         raise LanguageError(f"none of {', '.join(candidates)} is in the robot's hands or within its reach here;"
                             f" move to one first, e.g. 'move to {candidates[0]}'", list(candidates))
     held = [n for n in candidates if n in holding]
@@ -1092,7 +1161,17 @@ def parse_option(text: str, lexicon: Lexicon | None = None) -> Instruction | Sub
     return parse(text, lexicon)
 
 
-def _example(verb: str) -> str:
+def _example(verb: str, lex: Lexicon | None = None) -> str:
+    """An instruction with `verb`, in this world's names where it has them ("put blue box in bin A", not a
+    cup on a table in a world with neither)."""
+    objects, fixtures = (sorted(lex.objects), sorted(lex.fixtures)) if lex is not None else ([], [])
+    if verb == "move to" and fixtures:
+        return f"move to {fixtures[0]}"
+    if verb == "pick up" and objects:
+        return f"pick up {objects[0]}"
+    if verb == "put" and objects and fixtures:
+        bins = sorted(n for n in lex.insides if n in lex.fixtures)
+        return f"put {objects[0]} in {bins[0]}" if bins else f"put {objects[0]} on {fixtures[0]}"
     return {
         "move to": "move to table", "pick up": "pick up cup", "put": "put cup on table",
         "pour": "pour olive oil into sauce pan 2 tbsp", "stir": "stir sauce pan",
