@@ -12,9 +12,8 @@ import random
 
 import pytest
 
-from executive.hw.world import World
 from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 KINDS = {"plate": "plate", "bowl": "bowl", "cup": "cup", "fork": "silverware roll"}
 
@@ -23,9 +22,7 @@ KINDS = {"plate": "plate", "bowl": "bowl", "cup": "cup", "fork": "silverware rol
 def test_another_is_the_one_gone_to_not_the_one_held(said):
     kind = KINDS[said]
     rng = random.Random(said)
-    with World(load_scenario("table_setting")) as world:
-        s = TeachingSession(world, None, task="table_setting", instructor="t", scenario="table_setting")
-        s.start()
+    with teaching("table_setting") as (s, world):
         assert s.command("go to the counter").status == "success"
         first = s.command(f"grab a {said}")
         assert first.status == "success", first.reason
@@ -48,9 +45,7 @@ def test_another_is_the_one_gone_to_not_the_one_held(said):
 
 
 def test_another_box_is_not_the_one_just_put_down():
-    with World(load_scenario("box_sorting")) as world:
-        s = TeachingSession(world, None, task="box_sorting", instructor="t", scenario="box_sorting")
-        s.start()
+    with teaching("box_sorting") as (s, world):
         first = s.command("pick up a box")
         assert first.status == "success", first.reason
         assert s.command("put it down").status == "success"

@@ -9,10 +9,8 @@ a real session undoes the step.
 from hypothesis import given
 from hypothesis import strategies as st
 
-from executive.hw.world import World
 from executive.language import is_undo
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 from studies import risotto
 from studies.hanoi_instructions import solving_script
 from studies.natural import natural_risotto
@@ -39,9 +37,7 @@ def test_instructions_and_bare_oops_are_not_undos():
 
 
 def test_a_session_undoes_the_step_on_undo_with_a_full_stop():
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         assert s.command("move to blue disk").status == "success"
         assert s.command("pick up blue disk").status == "success"
         assert world.holder_of("blue disk") is not None

@@ -8,10 +8,9 @@ the kitchen worlds and the pronouns people use, then the whole sequence on the r
 import pytest
 
 from executive.domains.kitchen.state import state
-from executive.hw.world import World
 from executive.language import parse
 from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 
 @pytest.mark.parametrize("scenario", ["risotto"])
@@ -31,9 +30,7 @@ def test_chop_a_pronoun_is_the_food_named_last_not_the_board(scenario, pronoun):
 
 
 def test_chop_them_at_the_board_chops_the_mushrooms():
-    with World(load_scenario("risotto")) as world:
-        s = TeachingSession(world, None, task="risotto", instructor="t", scenario="risotto")
-        s.start()
+    with teaching("risotto") as (s, world):
         for said in ("move to the knife", "grab the knife", "go to the mushrooms", "pick them up",
                      "go to the cutting board", "put them on the cutting board"):
             assert s.command(said).status == "success", said

@@ -8,10 +8,9 @@ within 5 cm, else refused naming the tied ones.
 
 import pytest
 
-from executive.hw.world import World
 from executive.language import LanguageError, parse
-from executive.scenario import left_of_home, load_scenario
-from executive.session.teaching import TeachingSession
+from executive.scenario import left_of_home
+from tests.teaching_helpers import teaching
 
 WORDINGS = {"left": ["the leftmost {k}", "the {k} on the left", "the left {k}", "the {k} on the far left",
                      "the left-hand {k}"],
@@ -28,9 +27,7 @@ def kinds(world):
 @pytest.mark.parametrize("scenario", ["box_sorting", "table_setting", "risotto", "hanoi"])
 def test_side_words_pick_the_extreme_thing_or_name_the_tie(scenario):
     checked = 0
-    with World(load_scenario(scenario)) as world:
-        s = TeachingSession(world, None, task=scenario, instructor="t", scenario=scenario)
-        s.start()
+    with teaching(scenario) as (s, world):
         lex, home = world.scenario.lexicon(), world.scenario.robot.home
         for kind, members in sorted(kinds(world).items()):
             where = {m: left_of_home(home, tuple(world.object_pose(m)[0][:2])) for m in members}
@@ -53,9 +50,7 @@ def test_side_words_pick_the_extreme_thing_or_name_the_tie(scenario):
 
 
 def test_sorting_boxes_by_side_end_to_end():
-    with World(load_scenario("box_sorting")) as world:
-        s = TeachingSession(world, None, task="box_sorting", instructor="t", scenario="box_sorting")
-        s.start()
+    with teaching("box_sorting") as (s, world):
         picked = s.command("pick up the leftmost box")
         assert (picked.text, picked.status) == ("pick up red box", "success"), picked.reason
         put = s.command("put it in the left bin")

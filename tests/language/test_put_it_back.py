@@ -9,10 +9,8 @@ import random
 
 import pytest
 
-from executive.hw.world import World
 from executive.language import parse
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 SAID = ["put it back", "put the {x} back", "Put the {x} back where it was.", "put it back where you found it",
         "put the {x} back in its place", "put it back please"]
@@ -26,9 +24,7 @@ def _movable_on_a_fixture(world, rng, n):
 @pytest.mark.parametrize("scenario", ["risotto", "table_setting", "box_sorting", "hanoi"])
 def test_put_it_back_puts_it_where_it_was_picked_up(scenario):
     rng = random.Random(scenario)
-    with World(load_scenario(scenario)) as world:
-        s = TeachingSession(world, None, task=scenario, instructor="t", scenario=scenario)
-        s.start()
+    with teaching(scenario) as (s, world):
         moves = "move to" in world.scenario.verbs
         tried = placed = 0
         for x in _movable_on_a_fixture(world, rng, 3):
@@ -56,9 +52,7 @@ def test_put_it_back_puts_it_where_it_was_picked_up(scenario):
 
 
 def test_back_before_any_pick_says_it_does_not_know_where(hanoi):
-    with World(hanoi) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching(hanoi.name) as (s, world):
         result = s.command("put the blue disk back")
         assert result.status == "refused" and "does not know where it was" in result.reason, result.reason
     with pytest.raises(Exception, match="needs where"):

@@ -11,10 +11,9 @@ import random
 
 import pytest
 
-from executive.hw.world import World
 from executive.language import SIZE_WORDS, parse
 from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 WORLDS = ("hanoi", "box_sorting", "risotto", "table_setting")
 
@@ -48,9 +47,7 @@ SAID = ["go to the top disk", "grab it", "Drive to the right peg.", "put it down
 
 
 def test_a_newcomers_towers_of_hanoi_reaches_the_goal():
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         for said in SAID:
             result = s.command(said)
             assert result.status == "success", (said, result.text, result.reason)
@@ -66,9 +63,7 @@ def test_put_it_on_the_top_disk_is_the_top_of_the_stack_in_front_not_the_one_hel
     rng = random.Random(seed)
     pegs = {"left peg": ["red disk", "green disk", "blue disk"], "middle peg": [], "right peg": []}
     said_top = 0
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         for _ in range(10):
             src = rng.choice([p for p in PEGS if pegs[p]])
             dst = rng.choice([p for p in PEGS if p != src])

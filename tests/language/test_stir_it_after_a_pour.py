@@ -6,9 +6,7 @@ into, stirred or moved to. Real risotto kitchen, with the spoon: the stir then s
 
 import pytest
 
-from executive.hw.world import World
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 POUR = ["pour the olive oil into the sauce pan 2 tbsp", "pour 2 tbsp of olive oil into the pan",
         "add two tablespoons of olive oil to the sauce pan"]
@@ -17,9 +15,7 @@ POUR = ["pour the olive oil into the sauce pan 2 tbsp", "pour 2 tbsp of olive oi
 @pytest.mark.parametrize("pour", POUR)
 @pytest.mark.parametrize("stir", ["stir it", "mix it", "Stir it please.", "stir"])
 def test_stir_it_after_a_pour_is_the_pan(pour, stir):
-    with World(load_scenario("risotto")) as world:
-        s = TeachingSession(world, None, task="risotto", instructor="t", scenario="risotto")
-        s.start()
+    with teaching("risotto") as (s, world):
         for text in ("move to spoon", "pick up spoon", "move to olive oil", "pick up olive oil", "move to sauce pan", pour):
             result = s.command(text)
             assert result.status == "success", (text, result.reason)
@@ -28,9 +24,7 @@ def test_stir_it_after_a_pour_is_the_pan(pour, stir):
 
 
 def test_stir_it_at_another_container_is_that_one():
-    with World(load_scenario("risotto")) as world:
-        s = TeachingSession(world, None, task="risotto", instructor="t", scenario="risotto")
-        s.start()
+    with teaching("risotto") as (s, world):
         for text in ("move to olive oil", "pick up olive oil", "move to sauce pan", "pour olive oil into sauce pan 2 tbsp",
                      "move to bowl"):
             assert s.command(text).status == "success", text

@@ -10,10 +10,8 @@ import random
 
 import pytest
 
-from executive.hw.world import World
 from executive.language import parse
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 PEGS = ("left peg", "middle peg", "right peg")
 SIZE = {"red disk": 3, "green disk": 2, "blue disk": 1}
@@ -26,9 +24,7 @@ PUT = ["put the top disk on the {peg}", "put it on the {peg}", "place the disk o
 def test_the_top_disk_is_the_top_of_the_stack_at_hand(seed):
     rng = random.Random(seed)
     pegs = {"left peg": ["red disk", "green disk", "blue disk"], "middle peg": [], "right peg": []}
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         for _ in range(7):
             src = rng.choice([p for p in PEGS if pegs[p]])
             disk = pegs[src][-1]
@@ -45,9 +41,7 @@ def test_the_top_disk_is_the_top_of_the_stack_at_hand(seed):
 
 
 def test_two_stacks_and_nothing_at_hand_is_refused_listing_both_tops():
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         for text in ("move to blue disk", "pick up blue disk", "move to right peg", "put blue disk on right peg",
                      "move to middle peg"):
             assert s.command(text).status == "success", text

@@ -10,9 +10,7 @@ import random
 
 import pytest
 
-from executive.hw.world import World
-from executive.scenario import load_scenario
-from executive.session.teaching import TeachingSession
+from tests.teaching_helpers import teaching
 
 PEGS = ("left peg", "middle peg", "right peg")
 SIZE = {"red disk": 3, "green disk": 2, "blue disk": 1}
@@ -23,9 +21,7 @@ def test_random_moves_worded_by_the_top_disk_follow_the_rules(seed):
     rng = random.Random(seed)
     pegs = {"left peg": ["red disk", "green disk", "blue disk"], "middle peg": [], "right peg": []}
     worded_by_disk = 0
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         for _ in range(8):
             src = rng.choice([p for p in PEGS if pegs[p]])
             dst = rng.choice([p for p in PEGS if p != src])
@@ -52,9 +48,7 @@ def test_random_moves_worded_by_the_top_disk_follow_the_rules(seed):
 
 
 def test_a_disk_under_another_is_refused_naming_the_top():
-    with World(load_scenario("hanoi")) as world:
-        s = TeachingSession(world, None, task="hanoi", instructor="t", scenario="hanoi")
-        s.start()
+    with teaching("hanoi") as (s, world):
         assert s.command("move to blue disk").status == "success"
         assert s.command("pick up blue disk").status == "success"
         result = s.command("put blue disk on red disk")  # red is under green on the left peg
@@ -63,9 +57,7 @@ def test_a_disk_under_another_is_refused_naming_the_top():
 
 
 def test_on_a_table_thing_is_not_on_the_table():
-    with World(load_scenario("risotto")) as world:
-        s = TeachingSession(world, None, task="risotto", instructor="t", scenario="risotto")
-        s.start()
+    with teaching("risotto") as (s, world):
         assert s.command("move to knife").status == "success"
         assert s.command("pick up knife").status == "success"
         result = s.command("put knife on olive oil")
