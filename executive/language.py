@@ -82,6 +82,8 @@ RELATION_SYNONYMS: dict[str, str] = {
     "in the middle of": "on", "in the centre of": "on", "in the center of": "on", "on the middle of": "on",
     "at": "on",  # put the plate at placemat 1
 }
+#: the relation words, longest first ("on top of" before "on"): what a sentence may end in
+_RELATIONS_LONGEST_FIRST = tuple(sorted(RELATION_SYNONYMS, key=len, reverse=True))
 #: relation words that name no side; a `put` with one is refused saying which relations there are
 SIDELESS = ("next to", "beside", "besides", "by", "near", "alongside", "close to", "behind", "in front of", "under",
             "below", "beneath")
@@ -849,7 +851,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, it: str | None = None, i
                    if came_from is not None else "")
             raise LanguageError(f"'{text}': {why}'put ... back' needs where: put {said} on Y, put {said} in Y or put"
                                 f" {said} down (e.g. 'put {the}{said} back on the table')")
-        dangling = next((w for w in sorted(RELATION_SYNONYMS, key=len, reverse=True) if rest.endswith(" " + w)), None)
+        dangling = next((w for w in _RELATIONS_LONGEST_FIRST if rest.endswith(" " + w)), None)
         if dangling is not None and m is not None and m[2].lower() in lex.lower_names():
             dangling = None  # a name that ends in a relation word (were a world to have one)
         if m is None or dangling is not None:
